@@ -1,0 +1,48 @@
+// Library API of the ONNX -> .egp converter (`egopose convert` is a thin CLI over it).
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "runtime/status.h"
+
+namespace egp {
+
+struct ConvertOptions {
+  std::string input_path;   // MODEL.onnx
+  std::string output_path;  // MODEL.egp; written via MODEL.egp.tmp + rename
+  bool dump = false;        // fill ConvertReport::dump with the optimized graph
+  // Input H and W must be multiples of this (the network's P7 stride).
+  int64_t input_size_multiple = 128;
+};
+
+struct ConvertReport {
+  int64_t opset = 0;
+  std::string producer;                       // of the ONNX file
+  std::vector<int64_t> input_shape;           // ONNX NCHW
+  std::map<std::string, int> onnx_op_counts;  // before: ONNX node types
+  int onnx_node_count = 0;
+  std::map<std::string, int> egp_op_counts;   // after: egp op types
+  int egp_op_count = 0;
+  int tensor_count = 0;
+  int buffer_count = 0;
+  int deduplicated_buffers = 0;
+  uint64_t onnx_file_bytes = 0;
+  uint64_t egp_file_bytes = 0;
+  uint64_t graph_bytes = 0;
+  uint64_t weights_bytes = 0;
+  uint64_t arena_bytes = 0;  // runtime/arena_plan.h's plan for the converted graph
+  double seconds = 0.0;
+  std::string dump;
+};
+
+// Converts options.input_path into options.output_path. On failure nothing is left at the
+// output path (and no .tmp either).
+Status convert_onnx_file(const ConvertOptions& options, ConvertReport* report);
+
+// The same conversion into memory, for tests; output_path is ignored.
+Status convert_onnx_to_bytes(const ConvertOptions& options, std::vector<uint8_t>* egp_file, ConvertReport* report);
+
+}  // namespace egp

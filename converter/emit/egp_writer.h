@@ -1,0 +1,28 @@
+// Emission: the optimized IR (all egp ops, NHWC) -> the .egp file bytes (file_header.h layout:
+// header, flatbuffer, 64-byte aligned weights segment), and the atomic file write.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "converter/ir/graph.h"
+#include "runtime/status.h"
+
+namespace egp::convert {
+
+struct EmitStats {
+  uint64_t graph_bytes = 0;
+  uint64_t weights_bytes = 0;
+  int tensor_count = 0;
+  int buffer_count = 0;        // after deduplication
+  int deduplicated_buffers = 0;  // weight references that reused an identical buffer
+};
+
+// Fails, naming the node, if any op has no egp form.
+Status build_egp_file(const Graph& graph, const std::string& producer, std::vector<uint8_t>* file, EmitStats* stats);
+
+// Writes to `path`.tmp and renames, so a failure never leaves a partial `path` behind.
+Status write_file_atomically(const std::string& path, const std::vector<uint8_t>& bytes);
+
+}  // namespace egp::convert

@@ -1,0 +1,21 @@
+// Elementwise add with an optional fused activation: y = act(a + b).
+#pragma once
+
+#include <cstddef>
+
+#include "kernels/activation.h"
+
+namespace egp::kernels {
+
+// y[i] = act(a[i] + b[i]) for i in [begin, end). y may equal a or b (in place); otherwise the
+// buffers must not overlap. Disjoint ranges may run concurrently. NaN propagates.
+// Accuracy vs add_ref: exact for kNone; swish as in swish.h.
+using AddFn = void (*)(const float* a, const float* b, float* y, size_t begin, size_t end, Activation act);
+
+void add_ref(const float* a, const float* b, float* y, size_t begin, size_t end, Activation act);
+void add_scalar(const float* a, const float* b, float* y, size_t begin, size_t end, Activation act);
+void add_avx2(const float* a, const float* b, float* y, size_t begin, size_t end, Activation act);
+void add_avx512(const float* a, const float* b, float* y, size_t begin, size_t end, Activation act);
+void add_neon(const float* a, const float* b, float* y, size_t begin, size_t end, Activation act);
+
+}  // namespace egp::kernels

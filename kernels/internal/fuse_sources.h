@@ -1,0 +1,106 @@
+// Where each weighted_sum input reads for one output pixel, shared by the optimized twins:
+// identity and upsample read one cell, the pool reads the in-bounds part of its 3x3 window.
+// `static inline` for the same reason as the math headers (included by ISA-flagged files).
+#pragma once
+
+#include <cstddef>
+
+#include "kernels/internal/window.h"
+#include "kernels/maxpool2d_zero/maxpool2d_zero.h"
+#include "kernels/weighted_sum/weighted_sum.h"
+
+namespace egp::kernels::internal {
+
+// One input at one output pixel: max over `cells` pointers (1 for identity / upsample), and over a
+// zero cell too if `padded`. A pool window never lies fully in the padding for valid shapes; if it
+// did, cells == 0 and padded == true give 0.
+struct FuseSource {
+  const float* cell[9];
+  int cells;
+  bool padded;
+};
+
+// Per-call constants.
+struct FusePlan {
+  int count;
+  size_t c_count;
+  float weight[kMaxWeightedSumInputs];
+  int pad_top[kMaxWeightedSumInputs];
+  int pad_left[kMaxWeightedSumInputs];
+};
+
+// Per-output-row state of each input: its first row read, and for the pool the rows of the window.
+struct FuseRow {
+  const float* row[kMaxWeightedSumInputs];
+  WindowSpan wy[kMaxWeightedSumInputs];
+};
+
+static inline FusePlan make_fuse_plan(const WeightedSumParams& p) {
+  FusePlan plan{};
+  plan.count = p.count;
+  plan.c_count = static_cast<size_t>(p.channels);
+  for (int i = 0; i < p.count; ++i) {
+    plan.weight[i] = p.inputs[i].weight;
+    if (p.inputs[i].transform == FuseTransform::kMaxPool3x3s2) {
+      plan.pad_top[i] = same_pad_before(p.inputs[i].h, p.out_h, 3, 2);
+      plan.pad_left[i] = same_pad_before(p.inputs[i].w, p.out_w, 3, 2);
+    }
+  }
+  return plan;
+}
+
+static inline FuseRow make_fuse_row(const WeightedSumParams& p, const FusePlan& plan, int y) {
+  FuseRow r{};
+  for (int i = 0; i < plan.count; ++i) {
+    const WeightedSumInput& in = p.inputs[i];
+    const size_t in_row = static_cast<size_t>(in.w) * plan.c_count;
+    switch (in.transform) {
+      case FuseTransform::kIdentity:
+        r.row[i] = in.data + static_cast<size_t>(y) * in_row;
+        break;
+      case FuseTransform::kUpsample2x:
+        r.row[i] = in.data + static_cast<size_t>(y / 2) * in_row;
+        break;
+      case FuseTransform::kMaxPool3x3s2:
+        r.wy[i] = clip_window(2 * y - plan.pad_top[i], 3, in.h);
+        r.row[i] = r.wy[i].count == 0 ? in.data : in.data + static_cast<size_t>(r.wy[i].begin) * in_row;
+        break;
+    }
+  }
+  return r;
+}
+
+static inline void make_fuse_sources(const WeightedSumParams& p, const FusePlan& plan, const FuseRow& r, int x,
+                                     FuseSource* src) {
+  for (int i = 0; i < plan.count; ++i) {
+    const WeightedSumInput& in = p.inputs[i];
+    FuseSource& s = src[i];
+    switch (in.transform) {
+      case FuseTransform::kIdentity:
+        s.cell[0] = r.row[i] + static_cast<size_t>(x) * plan.c_count;
+        s.cells = 1;
+        s.padded = false;
+        break;
+      case FuseTransform::kUpsample2x:
+        s.cell[0] = r.row[i] + static_cast<size_t>(x / 2) * plan.c_count;
+        s.cells = 1;
+        s.padded = false;
+        break;
+      case FuseTransform::kMaxPool3x3s2: {
+        const WindowSpan wx = clip_window(2 * x - plan.pad_left[i], 3, in.w);
+        const size_t in_row = static_cast<size_t>(in.w) * plan.c_count;
+        int n = 0;
+        for (int ry = 0; ry < r.wy[i].count; ++ry) {
+          for (int k = 0; k < wx.count; ++k) {
+            s.cell[n++] = r.row[i] + static_cast<size_t>(ry) * in_row + static_cast<size_t>(wx.begin + k) * plan.c_count;
+          }
+        }
+        s.cells = n;
+        s.padded = r.wy[i].padded || wx.padded;
+        break;
+      }
+    }
+  }
+}
+
+}  // namespace egp::kernels::internal

@@ -1,0 +1,60 @@
+#include "kernels/kernel_table.h"
+
+#include <cstdlib>
+
+namespace egp::kernels {
+namespace {
+
+#define EGP_KERNEL_TABLE(isa_value, name_string, suffix)                                                       \
+  KernelTable {                                                                                                \
+    isa_value, name_string, swish_##suffix, sigmoid_##suffix, add_##suffix, channel_scale_##suffix,            \
+        global_avg_pool_##suffix, maxpool2d_zero_##suffix, upsample2x_nearest_##suffix, weighted_sum_##suffix \
+  }
+
+constexpr KernelTable kRefTable = EGP_KERNEL_TABLE(Isa::kScalar, "ref", ref);
+constexpr KernelTable kScalarTable = EGP_KERNEL_TABLE(Isa::kScalar, "scalar", scalar);
+#if EGP_KERNELS_X86
+constexpr KernelTable kAvx2Table = EGP_KERNEL_TABLE(Isa::kAvx2, "avx2", avx2);
+constexpr KernelTable kAvx512Table = EGP_KERNEL_TABLE(Isa::kAvx512, "avx512", avx512);
+#endif
+#if EGP_KERNELS_NEON
+constexpr KernelTable kNeonTable = EGP_KERNEL_TABLE(Isa::kNeon, "neon", neon);
+#endif
+
+#undef EGP_KERNEL_TABLE
+
+}  // namespace
+
+const KernelTable& kernel_table(Isa isa) {
+  if (!isa_available(isa)) return kScalarTable;
+  switch (isa) {
+    case Isa::kScalar:
+      return kScalarTable;
+#if EGP_KERNELS_X86
+    case Isa::kAvx2:
+      return kAvx2Table;
+    case Isa::kAvx512:
+      return kAvx512Table;
+#endif
+#if EGP_KERNELS_NEON
+    case Isa::kNeon:
+      return kNeonTable;
+#endif
+    default:
+      return kScalarTable;
+  }
+}
+
+const KernelTable& reference_kernel_table() { return kRefTable; }
+
+const KernelTable& best_kernel_table() {
+  static const KernelTable& table = []() -> const KernelTable& {
+    Isa isa = detect_best_isa();
+    Isa forced;
+    if (parse_isa(std::getenv("EGP_FORCE_ISA"), &forced) && isa_available(forced)) isa = forced;
+    return kernel_table(isa);
+  }();
+  return table;
+}
+
+}  // namespace egp::kernels

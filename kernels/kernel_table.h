@@ -1,0 +1,42 @@
+// One table of function pointers per ISA for every hand-written kernel, and the run-time choice
+// of the table the runtime uses.
+#pragma once
+
+#include "kernels/add/add.h"
+#include "kernels/channel_scale/channel_scale.h"
+#include "kernels/global_avg_pool/global_avg_pool.h"
+#include "kernels/isa.h"
+#include "kernels/maxpool2d_zero/maxpool2d_zero.h"
+#include "kernels/sigmoid/sigmoid.h"
+#include "kernels/swish/swish.h"
+#include "kernels/upsample2x_nearest/upsample2x_nearest.h"
+#include "kernels/weighted_sum/weighted_sum.h"
+
+namespace egp::kernels {
+
+struct KernelTable {
+  Isa isa;           // kScalar for the reference table
+  const char* name;  // "ref", "scalar", "avx2", "avx512", "neon"
+  SwishFn swish;
+  SigmoidFn sigmoid;
+  AddFn add;
+  ChannelScaleFn channel_scale;
+  GlobalAvgPoolFn global_avg_pool;
+  MaxPool2dZeroFn maxpool2d_zero;
+  Upsample2xNearestFn upsample2x_nearest;
+  WeightedSumFn weighted_sum;
+};
+
+// The table for `isa` if isa_available(isa); otherwise the scalar table (check `.isa`), so the
+// result is always safe to call.
+const KernelTable& kernel_table(Isa isa);
+
+// The *_ref twins (slow; the spec for tests and benchmarks).
+const KernelTable& reference_kernel_table();
+
+// The table the runtime uses: kernel_table(detect_best_isa()), unless the environment variable
+// EGP_FORCE_ISA=scalar|avx2|avx512|neon names another available ISA (an unknown or unavailable
+// name is ignored). Chosen once, on first call; thread-safe.
+const KernelTable& best_kernel_table();
+
+}  // namespace egp::kernels

@@ -1,0 +1,23 @@
+// Logistic sigmoid: y = 1 / (1 + exp(-x)), elementwise over a range of a flat float buffer.
+#pragma once
+
+#include <cstddef>
+
+namespace egp::kernels {
+
+// y[i] = sigmoid(x[i]) for i in [begin, end). In place (x == y) is allowed; otherwise x and y must
+// not overlap. Disjoint ranges may run concurrently.
+// Special values: NaN -> NaN, +inf -> 1, -inf -> 0, x < -88 -> 0.
+// Accuracy of the optimized twins vs sigmoid_ref: |err| <= 4e-7 * |ref| + 1e-37 (tests/kernels/sigmoid_test.cc).
+using SigmoidFn = void (*)(const float* x, float* y, size_t begin, size_t end);
+
+void sigmoid_ref(const float* x, float* y, size_t begin, size_t end);
+void sigmoid_scalar(const float* x, float* y, size_t begin, size_t end);
+void sigmoid_avx2(const float* x, float* y, size_t begin, size_t end);    // x86-64 builds only
+void sigmoid_avx512(const float* x, float* y, size_t begin, size_t end);  // x86-64 builds only
+void sigmoid_neon(const float* x, float* y, size_t begin, size_t end);    // aarch64 builds only
+
+// The definition, in double: 1 / (1 + exp(-x)).
+double sigmoid_reference(double x);
+
+}  // namespace egp::kernels

@@ -1,0 +1,49 @@
+# Platform: file formats, layout helpers, process facts, the pose pipeline around the runtime
+# (pre -> session -> post, tracking, engine, C API) and the egopose CLI.
+add_library(egp_platform STATIC npy_file.cc tensor_layout.cc process_stats.cc)
+target_link_libraries(egp_platform PUBLIC egp_options egp_status)
+
+# Frames and the one-pass crop/resize/convert/normalize into the network input.
+add_library(egp_pre STATIC pre/frame.cc pre/preprocess.cc)
+target_link_libraries(egp_pre PUBLIC egp_options egp_status)
+
+# Its reference twin from stock OpenCV calls: tests and the benchmark only, never the device.
+add_library(egp_pre_opencv_ref STATIC pre/preprocess_ref_opencv.cc)
+target_link_libraries(egp_pre_opencv_ref PUBLIC egp_pre egp::opencv_imgproc)
+
+# Anchors, camera/decoding parameters, box/pose/hand decoding and NMS.
+add_library(egp_post STATIC post/anchors.cc post/camera.cc post/decoder.cc)
+target_link_libraries(egp_post PUBLIC egp_options egp_status Eigen3::Eigen)
+
+# The tracking crop and the One-Euro pose filter.
+add_library(egp_tracking STATIC tracking/crop_tracker.cc tracking/one_euro_filter.cc)
+target_link_libraries(egp_tracking PUBLIC egp_pre egp_post)
+
+# PoseEngine (synchronous) and AsyncPoseEngine (latest-frame-wins worker).
+add_library(egp_engine STATIC engine/pose_result.cc engine/pose_engine.cc engine/async_pose_engine.cc)
+target_link_libraries(egp_engine PUBLIC egp_runtime egp_pre egp_post egp_tracking PRIVATE Threads::Threads)
+
+# The C ABI (egopose.h): a static library for C/C++ callers in this build, and a shared one
+# (libegopose.so / egopose.dll) for P/Invoke.
+add_library(egp_capi STATIC capi/egopose_capi.cc)
+target_link_libraries(egp_capi PUBLIC egp_engine)
+add_library(egopose_shared SHARED capi/egopose_capi.cc)
+target_link_libraries(egopose_shared PRIVATE egp_engine)
+target_compile_definitions(egopose_shared PRIVATE EGOPOSE_BUILDING_DLL=1)
+set_target_properties(egopose_shared PROPERTIES OUTPUT_NAME egopose CXX_VISIBILITY_PRESET hidden
+                      VISIBILITY_INLINES_HIDDEN ON)
+if(CMAKE_SYSTEM_NAME STREQUAL "Linux" OR CMAKE_SYSTEM_NAME STREQUAL "Android")
+  # Only the egopose_* entry points: nothing from the static libraries linked in.
+  target_link_options(egopose_shared PRIVATE -Wl,--exclude-libs,ALL)
+endif()
+
+add_executable(egopose cli/main.cc cli/cli_args.cc cli/run_command.cc cli/bench_command.cc cli/demo_command.cc
+               cli/estimate_command.cc)
+target_link_libraries(egopose PRIVATE egp_platform egp_runtime egp_engine)
+target_compile_definitions(egopose PRIVATE EGP_DEFAULT_MODEL_DIR="${EGP_MODELS_DIR}")
+if(EGP_BUILD_CONVERTER)
+  target_link_libraries(egopose PRIVATE egp_converter)
+  target_compile_definitions(egopose PRIVATE EGP_HAVE_CONVERTER=1)
+endif()
+# The CLI lands at <build dir>/egopose.
+set_target_properties(egopose PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

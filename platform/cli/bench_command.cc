@@ -1,0 +1,116 @@
+// egopose bench MODEL.egp [--threads N] [--runs R] [--json] [--profile]
+// Load, prepare, first-run, median and min latency, peak RSS and (with --profile) time per op type.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <random>
+#include <vector>
+
+#include "kernels/isa.h"
+#include "platform/cli/cli_args.h"
+#include "platform/cli/commands.h"
+#include "platform/process_stats.h"
+#include "runtime/session.h"
+
+namespace egp::cli {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double ms_since(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
+
+struct BenchResult {
+  double load_ms = 0, prepare_ms = 0, first_ms = 0, median_ms = 0, min_ms = 0;
+  size_t peak_rss = 0, arena = 0, packed = 0;
+  int runs = 0, threads = 1;
+};
+
+void print_text(const std::string& path, const BenchResult& r, const Session& s, bool profile) {
+  std::printf("model %s: %zu ops, isa %s, %d thread(s)\n", path.c_str(), s.enabled_op_count(),
+              kernels::isa_name(kernels::detect_best_isa()), r.threads);
+  std::printf("load %.2f ms  prepare %.2f ms  first run %.2f ms\n", r.load_ms, r.prepare_ms, r.first_ms);
+  std::printf("median %.3f ms  min %.3f ms  over %d runs\n", r.median_ms, r.min_ms, r.runs);
+  std::printf("arena %.2f MB  packed weights %.2f MB  peak RSS %.2f MB\n", r.arena / 1e6, r.packed / 1e6, r.peak_rss / 1e6);
+  if (!profile) return;
+  std::vector<OpTiming> p = s.profile();
+  std::sort(p.begin(), p.end(), [](const OpTiming& a, const OpTiming& b) { return a.total_ms > b.total_ms; });
+  double total = 0;
+  for (const auto& t : p) total += t.total_ms;
+  std::printf("%-20s %10s %8s %7s\n", "op type", "ms/run", "calls", "share");
+  const double runs = r.runs + 1;
+  for (const auto& t : p)
+    std::printf("%-20s %10.3f %8.0f %6.1f%%\n", t.type.c_str(), t.total_ms / runs, t.calls / runs, 100 * t.total_ms / total);
+}
+
+void print_json(const BenchResult& r, const Session& s) {
+  std::printf("{\"threads\": %d, \"runs\": %d, \"load_ms\": %.3f, \"prepare_ms\": %.3f, \"first_run_ms\": %.3f, "
+              "\"median_ms\": %.4f, \"min_ms\": %.4f, \"peak_rss_bytes\": %zu, \"arena_bytes\": %zu, "
+              "\"packed_weight_bytes\": %zu, \"ops\": %zu, \"isa\": \"%s\"",
+              r.threads, r.runs, r.load_ms, r.prepare_ms, r.first_ms, r.median_ms, r.min_ms, r.peak_rss, r.arena,
+              r.packed, s.enabled_op_count(), kernels::isa_name(kernels::detect_best_isa()));
+  std::vector<OpTiming> p = s.profile();
+  if (!p.empty() && p[0].calls) {
+    std::printf(", \"profile_ms_per_run\": {");
+    for (size_t i = 0; i < p.size(); ++i) std::printf("%s\"%s\": %.4f", i ? ", " : "", p[i].type.c_str(), p[i].total_ms / (r.runs + 1));
+    std::printf("}");
+  }
+  std::printf("}\n");
+}
+
+}  // namespace
+
+int bench_command(int argc, char** argv) {
+  Args args;
+  Status st = Args::parse(argc, argv, {"threads", "runs"}, {"json", "profile"}, &args);
+  BenchResult r;
+  if (st.ok()) st = args.get_int("threads", 1, 1, 64, &r.threads);
+  if (st.ok()) st = args.get_int("runs", 20, 1, 100000, &r.runs);
+  if (st.ok() && args.positional().size() != 1)
+    st = invalid_argument("usage: egopose bench MODEL.egp [--threads N] [--runs R] [--json] [--profile]");
+  if (!st.ok()) return report_failure("bench", st.to_string().c_str());
+
+  const std::string path = args.positional()[0];
+  std::unique_ptr<Model> model;
+  auto t = Clock::now();
+  st = Model::load_file(path, &model);
+  r.load_ms = ms_since(t);
+  if (!st.ok()) return report_failure("bench", st.to_string().c_str());
+  SessionOptions options;
+  options.threads = r.threads;
+  options.profile = args.has("profile");
+  std::unique_ptr<Session> session;
+  t = Clock::now();
+  st = Session::create(*model, options, &session);
+  r.prepare_ms = ms_since(t);
+  if (!st.ok()) return report_failure("bench", st.to_string().c_str());
+
+  // A fixed, image-like input: values in the normalized range of a real frame.
+  std::mt19937 rng(1234);
+  std::uniform_real_distribution<float> dist(-2.0f, 2.5f);
+  const TensorView& in = session->input();
+  for (size_t i = 0; i < in.elements; ++i) in.data[i] = dist(rng);
+
+  t = Clock::now();
+  st = session->run();
+  r.first_ms = ms_since(t);
+  std::vector<double> times;
+  for (int i = 0; st.ok() && i < r.runs; ++i) {
+    t = Clock::now();
+    st = session->run();
+    times.push_back(ms_since(t));
+  }
+  if (!st.ok()) return report_failure("bench", st.to_string().c_str());
+  std::sort(times.begin(), times.end());
+  r.min_ms = times.front();
+  r.median_ms = times.size() % 2 ? times[times.size() / 2] : 0.5 * (times[times.size() / 2 - 1] + times[times.size() / 2]);
+  r.peak_rss = peak_rss_bytes();
+  r.arena = session->arena_bytes();
+  r.packed = session->packed_weight_bytes();
+  if (args.has("json")) {
+    print_json(r, *session);
+  } else {
+    print_text(path, r, *session, options.profile);
+  }
+  return 0;
+}
+
+}  // namespace egp::cli

@@ -1,0 +1,150 @@
+// egopose estimate MODEL.egp --frame FILE --format nv12|i420|bgra|bgr|rgb --width W --height H
+//                  [--stride S] [--camera FILE] [--original] [--crop N] [--json] [--threads N]
+//
+// One camera frame from a raw file (planes back to back, as make_frame() describes) through the
+// whole pipeline; prints the pose as text or JSON. The camera file is the original's
+// camera_params.txt form (fx fy px py tz_scale image_scale on one line) or fx fy cx cy: with
+// the default consistent decoding it is the real camera at the frame's resolution; with
+// --original it is the 6-vector the original decoding uses verbatim.
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iterator>
+#include <string>
+#include <vector>
+
+#include "platform/cli/cli_args.h"
+#include "platform/cli/commands.h"
+#include "platform/engine/pose_engine.h"
+
+namespace egp::cli {
+namespace {
+
+constexpr const char* kUsage =
+    "usage: egopose estimate MODEL.egp --frame FILE --format nv12|i420|bgra|bgr|rgb --width W --height H "
+    "[--stride S] [--camera FILE] [--original] [--crop N] [--json] [--threads N]";
+
+Status read_all(const std::string& path, std::vector<uint8_t>* out) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) return io_error("cannot open frame file '" + path + "'");
+  out->assign(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
+  return Status();
+}
+
+std::string num(double v) {
+  if (!std::isfinite(v)) return "null";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.9g", v);
+  return buf;
+}
+
+std::string vec(const double* v, int n) {
+  std::string s = "[";
+  for (int i = 0; i < n; ++i) s += (i ? ", " : "") + num(v[i]);
+  return s + "]";
+}
+
+void print_json(const PoseResult& r) {
+  const double rot[3] = {r.rotation[0], r.rotation[1], r.rotation[2]};
+  const double t[3] = {r.translation[0], r.translation[1], r.translation[2]};
+  const double box[4] = {r.box[0], r.box[1], r.box[2], r.box[3]};
+  std::string hand = "[";
+  for (int j = 0; j < kHandJoints; ++j) {
+    const double p[3] = {r.hand[3 * j], r.hand[3 * j + 1], r.hand[3 * j + 2]};
+    hand += (j ? ", " : "") + vec(p, 3);
+  }
+  hand += "]";
+  std::string message;
+  char hex[3];
+  for (uint8_t b : encode_pose_message(r)) {
+    std::snprintf(hex, sizeof hex, "%02x", b);
+    message += hex;
+  }
+  std::printf(
+      "{\n  \"detected\": %s,\n  \"score\": %s,\n  \"rotation\": %s,\n  \"translation\": %s,\n  \"box\": %s,\n"
+      "  \"hand\": %s,\n  \"crop\": [%d, %d, %d],\n  \"detections\": %d,\n"
+      "  \"timing_ms\": {\"pre\": %s, \"inference\": %s, \"post\": %s},\n  \"message\": \"%s\"\n}\n",
+      r.detected ? "true" : "false", num(r.score).c_str(), vec(rot, 3).c_str(), vec(t, 3).c_str(), vec(box, 4).c_str(),
+      hand.c_str(), r.crop.x, r.crop.y, r.crop.size, r.detection_count, num(r.timing.pre_ms).c_str(),
+      num(r.timing.inference_ms).c_str(), num(r.timing.post_ms).c_str(), message.c_str());
+}
+
+void print_text(const PoseResult& r) {
+  std::printf("crop       %d x %d at (%d, %d)\n", r.crop.size, r.crop.size, r.crop.x, r.crop.y);
+  if (!r.detected) {
+    std::printf("no detection above the threshold (pose message: 24 zero bytes)\n");
+  } else {
+    std::printf("score      %.6f (%d detections after NMS)\n", r.score, r.detection_count);
+    std::printf("rotation   [%.6f, %.6f, %.6f] rad (Rodrigues)\n", r.rotation[0], r.rotation[1], r.rotation[2]);
+    std::printf("translation [%.6f, %.6f, %.6f] m\n", r.translation[0], r.translation[1], r.translation[2]);
+    std::printf("box        [%.1f, %.1f, %.1f, %.1f] px\n", r.box[0], r.box[1], r.box[2], r.box[3]);
+    std::printf("wrist      [%.4f, %.4f, %.4f] m\n", r.hand[0], r.hand[1], r.hand[2]);
+  }
+  std::printf("timing     pre %.3f ms, inference %.3f ms, post %.3f ms\n", r.timing.pre_ms, r.timing.inference_ms,
+              r.timing.post_ms);
+}
+
+}  // namespace
+
+int estimate_command(int argc, char** argv) {
+  Args args;
+  Status st = Args::parse(argc, argv, {"frame", "format", "width", "height", "stride", "camera", "threads", "crop"},
+                          {"json", "original"}, &args);
+  int width = 0, height = 0, stride = 0, threads = 1, crop = 0;
+  if (st.ok() && (args.positional().size() != 1 || !args.has("frame") || !args.has("format") || !args.has("width") ||
+                  !args.has("height")))
+    st = invalid_argument(kUsage);
+  if (st.ok()) st = args.get_int("width", 0, 1, kMaxFrameSide, &width);
+  if (st.ok()) st = args.get_int("height", 0, 1, kMaxFrameSide, &height);
+  if (st.ok()) st = args.get_int("stride", 0, 0, 4 * kMaxFrameSide, &stride);
+  if (st.ok()) st = args.get_int("threads", 1, 1, 64, &threads);
+  if (st.ok()) st = args.get_int("crop", 0, 0, kMaxFrameSide, &crop);
+  PixelFormat format = PixelFormat::kNv12;
+  if (st.ok() && !parse_pixel_format(args.get("format"), &format))
+    st = invalid_argument("--format must be nv12, i420, bgra, bgr or rgb, got '" + args.get("format") + "'");
+  if (!st.ok()) return report_failure("estimate", st.to_string().c_str());
+
+  // The frame file must be exactly the size its format, dimensions and stride describe.
+  std::vector<uint8_t> pixels;
+  size_t need = 0;
+  st = contiguous_frame_bytes(format, width, height, stride, &need);
+  if (st.ok()) st = read_all(args.get("frame"), &pixels);
+  if (st.ok() && pixels.size() != need)
+    st = invalid_argument(args.get("frame") + " has " + std::to_string(pixels.size()) + " bytes; a " +
+                          std::to_string(width) + "x" + std::to_string(height) + " " + pixel_format_name(format) +
+                          " frame" + (stride ? " with stride " + std::to_string(stride) : std::string()) + " has " +
+                          std::to_string(need));
+  Frame frame;
+  if (st.ok()) st = make_frame(format, width, height, stride, pixels.data(), pixels.size(), &frame);
+
+  EngineOptions options;
+  options.threads = threads;
+  options.crop_size = crop;
+  options.post.mode = args.has("original") ? DecodeMode::kOriginal : DecodeMode::kConsistent;
+  CameraParams camera_file;
+  const bool have_camera = args.has("camera");
+  if (st.ok() && have_camera) st = read_camera_file(args.get("camera"), &camera_file);
+  std::unique_ptr<PoseEngine> engine;
+  if (st.ok()) st = PoseEngine::create_from_file(args.positional()[0], options, &engine);
+  if (st.ok() && have_camera) {
+    if (options.post.mode == DecodeMode::kOriginal) {
+      st = engine->set_original_camera(camera_file);
+    } else {
+      CameraIntrinsics camera;
+      st = camera_from_params(camera_file, &camera);
+      if (st.ok()) st = engine->set_camera(camera);
+      if (!st.ok()) st = invalid_argument(args.get("camera") + ": " + st.message());
+    }
+  }
+  PoseResult result;
+  if (st.ok()) st = engine->estimate(frame, &result);
+  if (!st.ok()) return report_failure("estimate", st.to_string().c_str());
+  if (args.has("json")) {
+    print_json(result);
+  } else {
+    print_text(result);
+  }
+  return 0;
+}
+
+}  // namespace egp::cli

@@ -1,0 +1,49 @@
+// egopose: convert, run, benchmark, estimate and demo the HMD-EgoPose runtime.
+#include <cstdio>
+#include <cstring>
+
+#include "platform/cli/commands.h"
+#ifdef EGP_HAVE_CONVERTER
+#include "converter/convert_command.h"
+#endif
+
+namespace {
+
+void print_usage() {
+  std::printf(
+      "usage: egopose <command> [arguments]\n"
+      "  convert MODEL.onnx -o MODEL.egp [--dump]     ONNX export -> .egp graph (workstation)\n"
+      "  run MODEL.egp --input X.npy --output-dir D [--threads N]\n"
+      "                                               write D/<output>.npy for every output\n"
+      "  bench MODEL.egp [--threads N] [--runs R] [--json] [--profile]\n"
+      "                                               load/prepare/latency/peak RSS\n"
+      "  estimate MODEL.egp --frame FILE --format nv12|i420|bgra|bgr|rgb --width W --height H\n"
+      "           [--stride S] [--camera FILE] [--original] [--crop N] [--json] [--threads N]\n"
+      "                                               one camera frame -> drill pose + hand joints\n"
+      "  demo [--model-dir D] [--threads N] [--frames F] [--async]\n"
+      "                                               the bundled model on a generated camera sequence\n");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2 || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h") || !std::strcmp(argv[1], "help")) {
+    print_usage();
+    return argc < 2 ? 2 : 0;
+  }
+  const char* command = argv[1];
+  if (!std::strcmp(command, "convert")) {
+#ifdef EGP_HAVE_CONVERTER
+    return egp::convert_command_main(argc - 1, argv + 1);
+#else
+    return egp::cli::report_failure("convert", "this build has no converter (configure with -DEGP_BUILD_CONVERTER=ON)");
+#endif
+  }
+  if (!std::strcmp(command, "run")) return egp::cli::run_command(argc - 2, argv + 2);
+  if (!std::strcmp(command, "bench")) return egp::cli::bench_command(argc - 2, argv + 2);
+  if (!std::strcmp(command, "demo")) return egp::cli::demo_command(argc - 2, argv + 2);
+  if (!std::strcmp(command, "estimate")) return egp::cli::estimate_command(argc - 2, argv + 2);
+  std::fprintf(stderr, "egopose: unknown command '%s'\n", command);
+  print_usage();
+  return 2;
+}

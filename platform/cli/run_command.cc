@@ -1,0 +1,79 @@
+// egopose run MODEL.egp --input X.npy --output-dir D [--threads N]
+#include <cstdio>
+#include <filesystem>
+#include <vector>
+
+#include "platform/cli/cli_args.h"
+#include "platform/cli/commands.h"
+#include "platform/npy_file.h"
+#include "platform/tensor_layout.h"
+#include "runtime/session.h"
+
+namespace egp::cli {
+namespace {
+
+// Accepts the exported NCHW input (1,3,H,W) or an NHWC one (1,H,W,3) and fills the session input.
+Status load_input(const std::string& path, const TensorView& input) {
+  NpyArray a;
+  EGP_RETURN_IF_ERROR(read_npy(path, &a));
+  const auto& s = input.shape;  // [1,H,W,C]
+  if (a.shape == std::vector<int64_t>{1, s[3], s[1], s[2]}) {
+    nchw_to_nhwc(a.data.data(), static_cast<size_t>(s[3]), static_cast<size_t>(s[1]), static_cast<size_t>(s[2]), input.data);
+    return Status();
+  }
+  if (a.shape == s) {
+    std::copy(a.data.begin(), a.data.end(), input.data);
+    return Status();
+  }
+  std::string got;
+  for (int64_t d : a.shape) got += std::to_string(d) + " ";
+  return invalid_argument(path + ": shape (" + got + ") is neither the model's NCHW (1," + std::to_string(s[3]) + "," +
+                          std::to_string(s[1]) + "," + std::to_string(s[2]) + ") nor its NHWC form");
+}
+
+// Writes an output in its ONNX shape: NHWC activations go back to NCHW.
+Status save_output(const std::string& dir, const TensorView& v) {
+  const std::string path = dir + "/" + v.name + ".npy";
+  if (v.shape.size() == 4 && v.onnx_shape.size() == 4 && v.onnx_shape[1] == v.shape[3] && v.shape[3] != 1) {
+    std::vector<float> nchw(v.elements);
+    nhwc_to_nchw(v.data, static_cast<size_t>(v.shape[1]), static_cast<size_t>(v.shape[2]), static_cast<size_t>(v.shape[3]), nchw.data());
+    return write_npy(path, v.onnx_shape, nchw.data());
+  }
+  return write_npy(path, v.onnx_shape, v.data);
+}
+
+}  // namespace
+
+int report_failure(const char* command, const char* message) {
+  std::fprintf(stderr, "egopose %s: %s\n", command, message);
+  return 1;
+}
+
+int run_command(int argc, char** argv) {
+  Args args;
+  Status st = Args::parse(argc, argv, {"input", "output-dir", "threads"}, {}, &args);
+  int threads = 1;
+  if (st.ok()) st = args.get_int("threads", 1, 1, 64, &threads);
+  if (st.ok() && (args.positional().size() != 1 || !args.has("input") || !args.has("output-dir")))
+    st = invalid_argument("usage: egopose run MODEL.egp --input X.npy --output-dir D [--threads N]");
+  std::unique_ptr<Model> model;
+  std::unique_ptr<Session> session;
+  if (st.ok()) st = Model::load_file(args.positional()[0], &model);
+  SessionOptions options;
+  options.threads = threads;
+  if (st.ok()) st = Session::create(*model, options, &session);
+  if (st.ok()) st = load_input(args.get("input"), session->input());
+  if (st.ok()) st = session->run();
+  const std::string dir = args.get("output-dir");
+  if (st.ok()) {
+    std::error_code ec;
+    std::filesystem::create_directories(dir, ec);
+    if (ec) st = io_error("cannot create '" + dir + "': " + ec.message());
+  }
+  for (size_t i = 0; st.ok() && i < session->output_count(); ++i) st = save_output(dir, session->output(i));
+  if (!st.ok()) return report_failure("run", st.to_string().c_str());
+  std::printf("wrote %zu outputs to %s\n", session->output_count(), dir.c_str());
+  return 0;
+}
+
+}  // namespace egp::cli

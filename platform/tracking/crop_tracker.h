@@ -1,0 +1,57 @@
+// Tracking crop: the original always took the centre 256 x 256 of the frame and lost the drill
+// as soon as it left it. CropTracker centres each next crop on the last detection instead.
+//
+// Per frame: next_crop() gives the crop to run the network on; update() is told what was found.
+//  - No track (start, or after losing it): the centre crop of the base size.
+//  - A detection with score >= min_score: the crop centre moves towards the box centre by
+//    `smoothing` (1 = jump to it, 0.5 = halfway per frame), then is pulled further if needed so
+//    that the box stays `margin`·side away from every crop edge (as far as the box fits).
+//    With adapt_size the side follows the box: side = max(w, h) / (1 - 2·margin), smoothed the
+//    same way, within [min_size, the frame's shorter side]; otherwise it stays the base size.
+//  - A miss (nothing detected, or a lower score): the crop stays where it is; after
+//    `lost_frames` consecutive misses the track is dropped and the next crop is the centre one.
+// The crop is always clamped inside the frame.
+#pragma once
+
+#include "platform/pre/preprocess.h"
+#include "runtime/status.h"
+
+namespace egp {
+
+struct TrackingOptions {
+  bool enabled = true;
+  float smoothing = 0.6f;   // (0, 1]
+  float margin = 0.1f;      // [0, 0.45]
+  float min_score = 0.5f;   // [0, 1]
+  int lost_frames = 3;      // >= 1
+  bool adapt_size = false;
+  int min_size = 64;        // only with adapt_size
+};
+
+Status check_tracking_options(const TrackingOptions& options);
+
+class CropTracker {
+ public:
+  explicit CropTracker(const TrackingOptions& options = TrackingOptions()) : options_(options) {}
+
+  void set_options(const TrackingOptions& options);
+  const TrackingOptions& options() const { return options_; }
+
+  // The crop for the next frame of this size; base_size is the side without tracking.
+  CropRect next_crop(int width, int height, int base_size) const;
+  // What the network found in the frame that used next_crop(width, height, base_size).
+  // box: x1, y1, x2, y2 in frame pixels (ignored when !detected).
+  void update(bool detected, float score, const float box[4], int width, int height, int base_size);
+  void reset();
+
+  bool tracking() const { return active_; }
+  int misses() const { return misses_; }
+
+ private:
+  TrackingOptions options_;
+  bool active_ = false;
+  double cx_ = 0, cy_ = 0, side_ = 0;
+  int misses_ = 0;
+};
+
+}  // namespace egp

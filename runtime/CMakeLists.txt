@@ -1,0 +1,35 @@
+# The .egp format: the flatbuffers schema compiled by flatc into runtime/format/egp_generated.h.
+set(EGP_SCHEMA ${CMAKE_CURRENT_SOURCE_DIR}/format/egp.fbs)
+set(EGP_SCHEMA_HEADER ${PROJECT_BINARY_DIR}/runtime/format/egp_generated.h)
+add_custom_command(
+  OUTPUT ${EGP_SCHEMA_HEADER}
+  COMMAND ${EGP_FLATC} --cpp --scoped-enums -o ${PROJECT_BINARY_DIR}/runtime/format ${EGP_SCHEMA}
+  DEPENDS ${EGP_SCHEMA}
+  COMMENT "flatc: egp.fbs")
+add_custom_target(egp_schema DEPENDS ${EGP_SCHEMA_HEADER})
+
+add_library(egp_format INTERFACE)
+add_dependencies(egp_format egp_schema)
+target_link_libraries(egp_format INTERFACE egp_options flatbuffers::flatbuffers)
+
+add_library(egp_status STATIC status.cc)
+target_link_libraries(egp_status PUBLIC egp_options)
+
+# The on-device executor: load (Model), prepare and run (Session).
+add_library(egp_runtime STATIC
+  mapped_file.cc
+  model.cc
+  model_checks.cc
+  memory_planner.cc
+  arena_plan.cc
+  xnnpack_setup.cc
+  session.cc
+  ops/prepared_op.cc
+  ops/op_factories.cc
+  ops/activation_pass.cc
+  ops/xnn_convolution.cc
+  ops/pooling_ops.cc
+  ops/elementwise_ops.cc
+  ops/weighted_sum_op.cc)
+target_link_libraries(egp_runtime PUBLIC egp_options egp_format egp_status egp_kernels egp::xnnpack egp::pthreadpool
+                      PRIVATE Threads::Threads)

@@ -1,0 +1,159 @@
+#include "runtime/arena_plan.h"
+
+#include <algorithm>
+#include <numeric>
+
+#include "runtime/memory_planner.h"
+
+namespace egp {
+namespace {
+
+int64_t tensor_bytes(const fb::Tensor& t) {
+  int64_t n = 4;
+  for (int32_t d : *t.shape()) n *= d;
+  return n;
+}
+
+// Union-find over storage: views share their base's bytes, in-place outputs their input's.
+struct StorageGroups {
+  std::vector<int> parent;
+  explicit StorageGroups(size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
+  int root(int t) {
+    while (parent[static_cast<size_t>(t)] != t) t = parent[static_cast<size_t>(t)] = parent[static_cast<size_t>(parent[static_cast<size_t>(t)])];
+    return t;
+  }
+};
+
+std::vector<bool> mark_enabled_ops(const fb::Model& g, const std::vector<int>& wanted_outputs) {
+  const size_t n_tensors = g.tensors()->size();
+  std::vector<bool> needed(n_tensors, false);
+  auto need = [&](int32_t t) {
+    needed[static_cast<size_t>(t)] = true;
+    // A requested base tensor is written through its views.
+    for (uint32_t v = 0; v < n_tensors; ++v)
+      if (g.tensors()->Get(v)->view_of() == t) needed[v] = true;
+  };
+  if (wanted_outputs.empty()) {
+    for (int32_t t : *g.outputs()) need(t);
+  } else {
+    for (int o : wanted_outputs) need(g.outputs()->Get(static_cast<uint32_t>(o)));
+  }
+  std::vector<bool> enabled(g.ops()->size(), false);
+  for (uint32_t i = g.ops()->size(); i-- > 0;) {
+    const fb::Op* op = g.ops()->Get(i);
+    bool useful = false;
+    for (int32_t t : *op->outputs()) useful = useful || needed[static_cast<size_t>(t)];
+    if (!useful) continue;
+    enabled[i] = true;
+    for (int32_t t : *op->inputs()) needed[static_cast<size_t>(t)] = true;
+  }
+  return enabled;
+}
+
+}  // namespace
+
+bool op_allows_in_place(const fb::Op& op, const fb::Model& graph) {
+  switch (op.params_type()) {
+    case fb::OpParams::Add:
+    case fb::OpParams::Sigmoid:
+    case fb::OpParams::Swish:
+      return true;
+    case fb::OpParams::Mul: {  // only when the first input has the output's shape (always true) 
+      const auto* a = graph.tensors()->Get(static_cast<uint32_t>(op.inputs()->Get(0)))->shape();
+      const auto* o = graph.tensors()->Get(static_cast<uint32_t>(op.outputs()->Get(0)))->shape();
+      return a->size() == o->size() && std::equal(a->begin(), a->end(), o->begin());
+    }
+    default:
+      return false;
+  }
+}
+
+ArenaPlan plan_arena(const fb::Model& g, const std::vector<int>& wanted_outputs) {
+  ArenaPlan plan;
+  plan.op_enabled = mark_enabled_ops(g, wanted_outputs);
+  const size_t n_tensors = g.tensors()->size();
+  const int n_ops = static_cast<int>(g.ops()->size());
+  constexpr int kUnused = -2;
+
+  StorageGroups groups(n_tensors);
+  std::vector<bool> pinned(n_tensors, false);  // graph I/O and view bases are never reused in place
+  for (uint32_t t = 0; t < n_tensors; ++t) {
+    const int32_t base = g.tensors()->Get(t)->view_of();
+    if (base >= 0) {
+      groups.parent[t] = base;
+      pinned[static_cast<size_t>(base)] = pinned[t] = true;
+    }
+  }
+  // Lifetimes per storage root: [first write, last read]. Inputs live from before op 0, outputs
+  // until after the last op (the caller reads them).
+  std::vector<int> first(n_tensors, kUnused), last(n_tensors, kUnused);
+  auto touch = [&](int32_t t, int at) {
+    const size_t r = static_cast<size_t>(groups.root(t));
+    first[r] = first[r] == kUnused ? at : std::min(first[r], at);
+    last[r] = std::max(last[r], at);
+  };
+  for (int32_t t : *g.inputs()) {
+    pinned[static_cast<size_t>(t)] = true;
+    touch(t, -1);
+  }
+  for (int32_t t : *g.outputs()) pinned[static_cast<size_t>(t)] = true;
+
+  for (int i = 0; i < n_ops; ++i) {
+    if (!plan.op_enabled[static_cast<size_t>(i)]) continue;
+    const fb::Op* op = g.ops()->Get(static_cast<uint32_t>(i));
+    for (int32_t t : *op->inputs()) touch(t, i);
+    for (int32_t t : *op->outputs()) touch(t, i);
+  }
+  // In place: an elementwise op may write over its first input when it is that input's last
+  // reader, which is known only after the full scan above.
+  std::vector<int> true_last = last;
+  for (int32_t t : *g.outputs()) {
+    const size_t r = static_cast<size_t>(groups.root(t));
+    true_last[r] = n_ops;
+  }
+  for (int i = 0; i < n_ops; ++i) {
+    if (!plan.op_enabled[static_cast<size_t>(i)]) continue;
+    const fb::Op* op = g.ops()->Get(static_cast<uint32_t>(i));
+    if (!op_allows_in_place(*op, g)) continue;
+    const int32_t in = op->inputs()->Get(0), out = op->outputs()->Get(0);
+    const size_t rin = static_cast<size_t>(groups.root(in)), rout = static_cast<size_t>(groups.root(out));
+    if (pinned[static_cast<size_t>(in)] || pinned[static_cast<size_t>(out)] || pinned[rin] || rin == rout) continue;
+    if (true_last[rin] != i) continue;  // someone reads the input after this op
+    // The other operand must not live in the same bytes (a + a in place is fine, but keep it simple).
+    bool shares = false;
+    for (uint32_t k = 1; k < op->inputs()->size(); ++k) shares = shares || groups.root(op->inputs()->Get(k)) == static_cast<int>(rin);
+    if (shares) continue;
+    groups.parent[rout] = static_cast<int>(rin);
+    first[rin] = std::min(first[rin], first[rout]);
+    true_last[rin] = true_last[rout];
+    ++plan.in_place_ops;
+  }
+
+  // One request per storage root that anything touches.
+  std::vector<BufferRequest> requests;
+  std::vector<int> request_of(n_tensors, -1);
+  std::vector<int64_t> root_bytes(n_tensors, 0);
+  for (uint32_t t = 0; t < n_tensors; ++t) {
+    const size_t r = static_cast<size_t>(groups.root(static_cast<int>(t)));
+    root_bytes[r] = std::max(root_bytes[r], tensor_bytes(*g.tensors()->Get(t)));
+  }
+  for (uint32_t r = 0; r < n_tensors; ++r) {
+    if (groups.root(static_cast<int>(r)) != static_cast<int>(r) || first[r] == kUnused) continue;
+    request_of[r] = static_cast<int>(requests.size());
+    requests.push_back({static_cast<size_t>(root_bytes[r]) + kTensorSlackBytes, first[r], true_last[r]});
+  }
+  const MemoryPlan mp = plan_memory(requests, kArenaAlignment);
+  plan.arena_bytes = mp.arena_bytes;
+  plan.tensor_offset.assign(n_tensors, -1);
+  for (uint32_t t = 0; t < n_tensors; ++t) {
+    const int r = groups.root(static_cast<int>(t));
+    const int req = request_of[static_cast<size_t>(r)];
+    if (req < 0) continue;
+    const fb::Tensor* x = g.tensors()->Get(t);
+    const int64_t view_bytes = x->view_of() >= 0 ? x->view_offset() * 4 : 0;
+    plan.tensor_offset[t] = static_cast<int64_t>(mp.offsets[static_cast<size_t>(req)]) + view_bytes;
+  }
+  return plan;
+}
+
+}  // namespace egp

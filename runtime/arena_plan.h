@@ -1,0 +1,32 @@
+// Where every tensor of a graph lives in the one arena, and which ops need to run at all.
+// Used by Session::create and by `egopose convert` (so the arena figure it prints is this one).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "runtime/format/egp_generated.h"
+
+namespace egp {
+
+// XNNPACK may read (never write) XNN_EXTRA_BYTES = 16 past a tensor; 64 keeps SIMD tails of our
+// own kernels safe too.
+inline constexpr size_t kTensorSlackBytes = 64;
+inline constexpr size_t kArenaAlignment = 64;
+
+struct ArenaPlan {
+  std::vector<bool> op_enabled;        // ops that contribute to a requested output
+  std::vector<int64_t> tensor_offset;  // byte offset in the arena, -1 when the tensor is never stored
+  size_t arena_bytes = 0;
+  size_t in_place_ops = 0;             // ops whose output reuses their input's bytes
+};
+
+// Ops able to write their output over their first input (elementwise, same shape).
+bool op_allows_in_place(const fb::Op& op, const fb::Model& graph);
+
+// `wanted_outputs` holds indices into graph.outputs(); empty means every output.
+ArenaPlan plan_arena(const fb::Model& graph, const std::vector<int>& wanted_outputs);
+
+}  // namespace egp

@@ -1,0 +1,48 @@
+// Model: a loaded, fully checked .egp file (phase 1 of 3: load checks everything).
+//
+// After Model::load succeeds, every index, offset, size, shape and op parameter in the graph has
+// been verified, so prepare and run can use them without re-checking. A Model is immutable and
+// may be shared by several Sessions (on any threads).
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "runtime/format/egp_generated.h"
+#include "runtime/mapped_file.h"
+#include "runtime/status.h"
+
+namespace egp {
+
+class Model {
+ public:
+  static Status load_file(const std::string& path, std::unique_ptr<Model>* out);
+  // Copies the bytes; the caller's buffer may be freed afterwards.
+  static Status load_buffer(const void* data, size_t size, std::unique_ptr<Model>* out);
+
+  const fb::Model& graph() const { return *graph_; }
+  const fb::Tensor& tensor(int index) const { return *graph_->tensors()->Get(static_cast<uint32_t>(index)); }
+  const float* buffer_floats(int buffer_index) const;
+  size_t buffer_bytes(int buffer_index) const;
+  size_t weights_bytes() const { return weights_size_; }
+  size_t file_bytes() const { return file_->size(); }
+  // Drops the pages of a weight buffer once XNNPACK has packed its own copy.
+  void release_buffer(int buffer_index) const;
+  // Index of the graph input/output with this name, or -1.
+  int find_output(const std::string& name) const;
+
+ private:
+  Model() = default;
+  static Status from_file(std::unique_ptr<MappedFile> file, const std::string& where, std::unique_ptr<Model>* out);
+
+  std::unique_ptr<MappedFile> file_;
+  const fb::Model* graph_ = nullptr;
+  size_t weights_offset_ = 0;
+  size_t weights_size_ = 0;
+};
+
+// Semantic checks after the flatbuffers verifier (model_checks.cc). `where` prefixes messages.
+Status check_model_graph(const fb::Model& graph, size_t weights_size, const std::string& where);
+
+}  // namespace egp

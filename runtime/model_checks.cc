@@ -1,0 +1,349 @@
+// Semantic checks of a verified .egp graph: everything the flatbuffers verifier cannot know.
+// After these pass, prepare and run index tensors, buffers and shapes without further checks.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "runtime/format/file_header.h"
+#include "runtime/model.h"
+
+namespace egp {
+namespace {
+
+constexpr int kMaxRank = 6;
+constexpr int64_t kMaxTensorElements = int64_t{1} << 28;  // 1 GiB of floats: far above any real model
+constexpr int kMaxKernel = 16;
+constexpr int kMaxStride = 8;
+
+using Shape = std::vector<int64_t>;
+
+std::string shape_string(const Shape& s) {
+  std::string r = "[";
+  for (size_t i = 0; i < s.size(); ++i) r += (i ? "," : "") + std::to_string(s[i]);
+  return r + "]";
+}
+
+class GraphChecker {
+ public:
+  GraphChecker(const fb::Model& g, size_t weights_size, std::string where)
+      : g_(g), weights_size_(weights_size), where_(std::move(where)) {}
+
+  Status check() {
+    if (!g_.tensors() || !g_.buffers() || !g_.ops() || !g_.inputs() || !g_.outputs())
+      return fail("the graph lacks one of tensors, buffers, ops, inputs, outputs");
+    if (g_.schema_version() == 0 || g_.schema_version() > kSchemaVersion)
+      return fail("schema_version " + std::to_string(g_.schema_version()) + " is not supported");
+    EGP_RETURN_IF_ERROR(check_tensors());
+    EGP_RETURN_IF_ERROR(check_buffers());
+    EGP_RETURN_IF_ERROR(check_io());
+    for (uint32_t i = 0; i < g_.ops()->size(); ++i) EGP_RETURN_IF_ERROR(check_op(i));
+    return check_outputs_produced();
+  }
+
+ private:
+  Status fail(const std::string& what) const { return invalid_model(where_ + ": " + what); }
+
+  Status check_tensors() {
+    const uint32_t n = g_.tensors()->size();
+    shapes_.resize(n);
+    produced_.assign(n, false);
+    has_views_.assign(n, false);
+    for (uint32_t i = 0; i < n; ++i) {
+      const fb::Tensor* t = g_.tensors()->Get(i);
+      const std::string name = "tensor " + std::to_string(i) + (t->name() ? " '" + t->name()->str() + "'" : "");
+      if (!t->shape() || t->shape()->size() == 0 || t->shape()->size() > kMaxRank)
+        return fail(name + ": shape must have rank 1.." + std::to_string(kMaxRank));
+      int64_t numel = 1;
+      for (int32_t d : *t->shape()) {
+        if (d <= 0) return fail(name + ": shape has a dimension " + std::to_string(d) + " (must be > 0)");
+        numel *= d;
+        if (numel > kMaxTensorElements) return fail(name + ": shape is absurdly large");
+        shapes_[i].push_back(d);
+      }
+      if (t->dtype() != fb::DataType::FLOAT32) return fail(name + ": dtype must be FLOAT32 (others are reserved)");
+      if (t->view_of() != -1) {
+        const int32_t base = t->view_of();
+        if (base < 0 || static_cast<uint32_t>(base) >= n || static_cast<uint32_t>(base) == i)
+          return fail(name + ": view_of " + std::to_string(base) + " is not another tensor");
+        const fb::Tensor* b = g_.tensors()->Get(static_cast<uint32_t>(base));
+        has_views_[static_cast<size_t>(base)] = true;
+        if (b->view_of() != -1) return fail(name + ": view_of names a tensor that is itself a view");
+        int64_t base_numel = 1;
+        if (!b->shape()) return fail(name + ": view_of names a tensor without a shape");
+        for (int32_t d : *b->shape()) base_numel *= d;
+        if (t->view_offset() < 0 || t->view_offset() > base_numel - numel)
+          return fail(name + ": view_offset " + std::to_string(t->view_offset()) + " + " + std::to_string(numel) +
+                      " elements exceed the base tensor's " + std::to_string(base_numel));
+      }
+    }
+    return Status();
+  }
+
+  Status check_buffers() {
+    for (uint32_t i = 0; i < g_.buffers()->size(); ++i) {
+      const fb::Buffer* b = g_.buffers()->Get(i);
+      const std::string name = "buffer " + std::to_string(i);
+      if (b->offset() % kWeightsAlignment != 0) return fail(name + ": offset " + std::to_string(b->offset()) + " is not 64-byte aligned");
+      if (b->offset() > weights_size_ || b->size() > weights_size_ - b->offset())
+        return fail(name + ": offset " + std::to_string(b->offset()) + " + size " + std::to_string(b->size()) +
+                    " lies outside the weights segment of " + std::to_string(weights_size_) + " bytes");
+      if (b->dtype() != fb::DataType::FLOAT32) return unsupported(where_ + ": " + name + ": only FLOAT32 weights are supported");
+      if (b->size() % 4 != 0) return fail(name + ": size is not a whole number of floats");
+    }
+    return Status();
+  }
+
+  Status check_io() {
+    if (g_.inputs()->size() == 0) return fail("the graph has no inputs");
+    if (g_.outputs()->size() == 0) return fail("the graph has no outputs");
+    for (int32_t t : *g_.inputs()) {
+      if (!valid_tensor(t)) return fail("graph input index " + std::to_string(t) + " is out of range");
+      if (g_.tensors()->Get(static_cast<uint32_t>(t))->view_of() != -1) return fail("a graph input is a view");
+      produced_[static_cast<size_t>(t)] = true;
+    }
+    for (int32_t t : *g_.outputs())
+      if (!valid_tensor(t)) return fail("graph output index " + std::to_string(t) + " is out of range");
+    return Status();
+  }
+
+  bool valid_tensor(int32_t t) const { return t >= 0 && static_cast<uint32_t>(t) < g_.tensors()->size(); }
+
+  // Views count as produced through their base: a base is produced once all its views are.
+  Status check_outputs_produced() {
+    for (int32_t t : *g_.outputs()) {
+      if (is_available(t)) continue;
+      return fail("graph output '" + tensor_name(t) + "' is never produced");
+    }
+    return Status();
+  }
+
+  bool is_available(int32_t t) const {
+    if (produced_[static_cast<size_t>(t)]) return true;
+    bool any_view = false;
+    int64_t covered = 0;
+    for (uint32_t v = 0; v < g_.tensors()->size(); ++v) {
+      const fb::Tensor* vt = g_.tensors()->Get(v);
+      if (vt->view_of() != t) continue;
+      if (!produced_[v]) return false;
+      any_view = true;
+      covered += numel(static_cast<int32_t>(v));
+    }
+    return any_view && covered == numel(t);
+  }
+
+  int64_t numel(int32_t t) const {
+    int64_t n = 1;
+    for (int64_t d : shapes_[static_cast<size_t>(t)]) n *= d;
+    return n;
+  }
+
+  std::string tensor_name(int32_t t) const {
+    const fb::Tensor* x = g_.tensors()->Get(static_cast<uint32_t>(t));
+    return x->name() ? x->name()->str() : "#" + std::to_string(t);
+  }
+
+  Status check_op(uint32_t index) {
+    const fb::Op* op = g_.ops()->Get(index);
+    op_name_ = "op " + std::to_string(index) + " '" + (op->name() ? op->name()->str() : "") + "' (" +
+               fb::EnumNameOpParams(op->params_type()) + ")";
+    if (op->params_type() == fb::OpParams::NONE || op->params_type() > fb::OpParams::MAX || !op->params())
+      return fail(op_name_ + ": missing or unknown op parameters");
+    if (!op->inputs() || !op->outputs()) return fail(op_name_ + ": missing inputs or outputs");
+    for (int32_t t : *op->inputs()) {
+      if (!valid_tensor(t)) return fail(op_name_ + ": input index " + std::to_string(t) + " is out of range");
+      // Consumers must come after producers: this also rules out cycles.
+      if (!is_available(t)) return fail(op_name_ + ": input '" + tensor_name(t) + "' is used before it is produced");
+    }
+    for (int32_t t : *op->outputs()) {
+      if (!valid_tensor(t)) return fail(op_name_ + ": output index " + std::to_string(t) + " is out of range");
+      if (produced_[static_cast<size_t>(t)]) return fail(op_name_ + ": output '" + tensor_name(t) + "' is produced twice");
+      if (has_views_[static_cast<size_t>(t)])
+        return fail(op_name_ + ": output '" + tensor_name(t) + "' has views, so only they may be written");
+      for (int32_t u : *op->inputs())
+        if (u == t) return fail(op_name_ + ": output '" + tensor_name(t) + "' is also its input");
+    }
+    EGP_RETURN_IF_ERROR(check_op_params(*op));
+    for (int32_t t : *op->outputs()) produced_[static_cast<size_t>(t)] = true;
+    return Status();
+  }
+
+  Status expect_arity(const fb::Op& op, uint32_t min_in, uint32_t max_in, uint32_t outs) const {
+    if (op.inputs()->size() < min_in || op.inputs()->size() > max_in || op.outputs()->size() != outs)
+      return fail(op_name_ + ": has " + std::to_string(op.inputs()->size()) + " inputs and " +
+                  std::to_string(op.outputs()->size()) + " outputs");
+    return Status();
+  }
+
+  const Shape& in_shape(const fb::Op& op, uint32_t i) const { return shapes_[static_cast<size_t>(op.inputs()->Get(i))]; }
+  const Shape& out_shape(const fb::Op& op) const { return shapes_[static_cast<size_t>(op.outputs()->Get(0))]; }
+
+  Status expect_nhwc(const Shape& s, const char* what) const {
+    if (s.size() != 4 || s[0] != 1) return fail(op_name_ + ": " + what + " shape " + shape_string(s) + " is not [1,H,W,C]");
+    return Status();
+  }
+
+  Status expect_shape(const Shape& got, const Shape& want, const char* what) const {
+    if (got != want) return fail(op_name_ + ": " + what + " shape " + shape_string(got) + ", expected " + shape_string(want));
+    return Status();
+  }
+
+  Status expect_buffer(int32_t buffer, int64_t floats, const char* what) const {
+    if (buffer < 0 || static_cast<uint32_t>(buffer) >= g_.buffers()->size())
+      return fail(op_name_ + ": " + what + " buffer index " + std::to_string(buffer) + " is out of range");
+    const uint64_t bytes = g_.buffers()->Get(static_cast<uint32_t>(buffer))->size();
+    if (bytes != static_cast<uint64_t>(floats) * 4)
+      return fail(op_name_ + ": " + what + " buffer " + std::to_string(buffer) + " holds " + std::to_string(bytes) +
+                  " bytes, expected " + std::to_string(floats * 4));
+    return Status();
+  }
+
+  struct Window {
+    int kh, kw, sh, sw, pt, pl, pb, pr;
+  };
+
+  // Output size of a window op; fails on out-of-range parameters.
+  Status check_window(const Window& w, const Shape& in, int64_t* out_h, int64_t* out_w) const {
+    if (w.kh < 1 || w.kw < 1 || w.kh > kMaxKernel || w.kw > kMaxKernel)
+      return fail(op_name_ + ": kernel " + std::to_string(w.kh) + "x" + std::to_string(w.kw) + " is out of range 1.." + std::to_string(kMaxKernel));
+    if (w.sh < 1 || w.sw < 1 || w.sh > kMaxStride || w.sw > kMaxStride)
+      return fail(op_name_ + ": stride " + std::to_string(w.sh) + "x" + std::to_string(w.sw) + " is out of range 1.." + std::to_string(kMaxStride));
+    for (int p : {w.pt, w.pl, w.pb, w.pr})
+      if (p < 0 || p >= std::max(w.kh, w.kw)) return fail(op_name_ + ": padding " + std::to_string(p) + " is out of range");
+    const int64_t ph = in[1] + w.pt + w.pb, pw = in[2] + w.pl + w.pr;
+    if (ph < w.kh || pw < w.kw) return fail(op_name_ + ": the kernel is larger than the padded input");
+    *out_h = (ph - w.kh) / w.sh + 1;
+    *out_w = (pw - w.kw) / w.sw + 1;
+    return Status();
+  }
+
+  Status check_op_params(const fb::Op& op) const {
+    switch (op.params_type()) {
+      case fb::OpParams::Conv2D: {
+        EGP_RETURN_IF_ERROR(expect_arity(op, 1, 1, 1));
+        const auto* p = op.params_as_Conv2D();
+        const Shape& in = in_shape(op, 0);
+        EGP_RETURN_IF_ERROR(expect_nhwc(in, "input"));
+        EGP_RETURN_IF_ERROR(expect_nhwc(out_shape(op), "output"));
+        const int64_t cin = in[3], cout = out_shape(op)[3];
+        if (p->groups() < 1 || cin % p->groups() != 0 || cout % p->groups() != 0)
+          return fail(op_name_ + ": groups " + std::to_string(p->groups()) + " does not divide the channels");
+        int64_t oh, ow;
+        EGP_RETURN_IF_ERROR(check_window({p->kernel_h(), p->kernel_w(), p->stride_h(), p->stride_w(), p->pad_top(),
+                                          p->pad_left(), p->pad_bottom(), p->pad_right()}, in, &oh, &ow));
+        EGP_RETURN_IF_ERROR(expect_shape(out_shape(op), {1, oh, ow, cout}, "output"));
+        EGP_RETURN_IF_ERROR(expect_buffer(p->weights(), cout * p->kernel_h() * p->kernel_w() * (cin / p->groups()), "weights"));
+        if (p->bias() != -1) EGP_RETURN_IF_ERROR(expect_buffer(p->bias(), cout, "bias"));
+        return check_activation(p->activation());
+      }
+      case fb::OpParams::DepthwiseConv2D: {
+        EGP_RETURN_IF_ERROR(expect_arity(op, 1, 1, 1));
+        const auto* p = op.params_as_DepthwiseConv2D();
+        const Shape& in = in_shape(op, 0);
+        EGP_RETURN_IF_ERROR(expect_nhwc(in, "input"));
+        int64_t oh, ow;
+        EGP_RETURN_IF_ERROR(check_window({p->kernel_h(), p->kernel_w(), p->stride_h(), p->stride_w(), p->pad_top(),
+                                          p->pad_left(), p->pad_bottom(), p->pad_right()}, in, &oh, &ow));
+        EGP_RETURN_IF_ERROR(expect_shape(out_shape(op), {1, oh, ow, in[3]}, "output"));
+        EGP_RETURN_IF_ERROR(expect_buffer(p->weights(), in[3] * p->kernel_h() * p->kernel_w(), "weights"));
+        if (p->bias() != -1) EGP_RETURN_IF_ERROR(expect_buffer(p->bias(), in[3], "bias"));
+        return check_activation(p->activation());
+      }
+      case fb::OpParams::MaxPool2D: {
+        EGP_RETURN_IF_ERROR(expect_arity(op, 1, 1, 1));
+        const auto* p = op.params_as_MaxPool2D();
+        const Shape& in = in_shape(op, 0);
+        EGP_RETURN_IF_ERROR(expect_nhwc(in, "input"));
+        if (p->pad_value() > fb::PadValue::MAX) return fail(op_name_ + ": unknown pad_value");
+        int64_t oh, ow;
+        EGP_RETURN_IF_ERROR(check_window({p->kernel_h(), p->kernel_w(), p->stride_h(), p->stride_w(), p->pad_top(),
+                                          p->pad_left(), p->pad_bottom(), p->pad_right()}, in, &oh, &ow));
+        return expect_shape(out_shape(op), {1, oh, ow, in[3]}, "output");
+      }
+      case fb::OpParams::GlobalAveragePool: {
+        EGP_RETURN_IF_ERROR(expect_arity(op, 1, 1, 1));
+        EGP_RETURN_IF_ERROR(expect_nhwc(in_shape(op, 0), "input"));
+        return expect_shape(out_shape(op), {1, 1, 1, in_shape(op, 0)[3]}, "output");
+      }
+      case fb::OpParams::Add:
+        EGP_RETURN_IF_ERROR(expect_arity(op, 2, 2, 1));
+        EGP_RETURN_IF_ERROR(expect_shape(in_shape(op, 1), in_shape(op, 0), "second input"));
+        EGP_RETURN_IF_ERROR(expect_shape(out_shape(op), in_shape(op, 0), "output"));
+        return check_activation(op.params_as_Add()->activation());
+      case fb::OpParams::Mul: {
+        EGP_RETURN_IF_ERROR(expect_arity(op, 2, 2, 1));
+        const Shape& a = in_shape(op, 0);
+        EGP_RETURN_IF_ERROR(expect_nhwc(a, "first input"));
+        const Shape& b = in_shape(op, 1);
+        if (b != a && b != Shape{1, 1, 1, a[3]})
+          return fail(op_name_ + ": second input shape " + shape_string(b) + " is neither " + shape_string(a) +
+                      " nor [1,1,1," + std::to_string(a[3]) + "]");
+        return expect_shape(out_shape(op), a, "output");
+      }
+      case fb::OpParams::Sigmoid:
+      case fb::OpParams::Swish:
+        EGP_RETURN_IF_ERROR(expect_arity(op, 1, 1, 1));
+        return expect_shape(out_shape(op), in_shape(op, 0), "output");
+      case fb::OpParams::Upsample: {
+        EGP_RETURN_IF_ERROR(expect_arity(op, 1, 1, 1));
+        const int s = op.params_as_Upsample()->scale();
+        if (s != 2) return unsupported(where_ + ": " + op_name_ + ": upsample scale " + std::to_string(s) + " (only 2)");
+        const Shape& in = in_shape(op, 0);
+        EGP_RETURN_IF_ERROR(expect_nhwc(in, "input"));
+        return expect_shape(out_shape(op), {1, in[1] * 2, in[2] * 2, in[3]}, "output");
+      }
+      case fb::OpParams::WeightedSum:
+        return check_weighted_sum(op);
+      default:
+        return fail(op_name_ + ": unknown op type");
+    }
+  }
+
+  Status check_weighted_sum(const fb::Op& op) const {
+    const auto* p = op.params_as_WeightedSum();
+    EGP_RETURN_IF_ERROR(expect_arity(op, 2, 3, 1));
+    const uint32_t n = op.inputs()->size();
+    if (!p->weights() || !p->transforms() || p->weights()->size() != n || p->transforms()->size() != n)
+      return fail(op_name_ + ": needs one weight and one transform per input");
+    const Shape& out = out_shape(op);
+    EGP_RETURN_IF_ERROR(expect_nhwc(out, "output"));
+    for (uint32_t i = 0; i < n; ++i) {
+      const Shape& in = in_shape(op, i);
+      EGP_RETURN_IF_ERROR(expect_nhwc(in, "input"));
+      if (in[3] != out[3]) return fail(op_name_ + ": input " + std::to_string(i) + " has " + std::to_string(in[3]) + " channels, output " + std::to_string(out[3]));
+      const float w = p->weights()->Get(i);
+      if (!(w >= -1e6f && w <= 1e6f)) return fail(op_name_ + ": weight " + std::to_string(i) + " is not finite");
+      Shape want;
+      switch (p->transforms()->Get(i)) {
+        case fb::FuseInput::IDENTITY: want = in; break;
+        case fb::FuseInput::UPSAMPLE2X: want = {1, in[1] * 2, in[2] * 2, in[3]}; break;
+        case fb::FuseInput::MAXPOOL3X3S2: want = {1, (in[1] + 1) / 2, (in[2] + 1) / 2, in[3]}; break;
+        default: return fail(op_name_ + ": unknown transform for input " + std::to_string(i));
+      }
+      if (want != out)
+        return fail(op_name_ + ": input " + std::to_string(i) + " of shape " + shape_string(in) +
+                    " does not map onto the output shape " + shape_string(out));
+    }
+    return check_activation(p->activation());
+  }
+
+  Status check_activation(fb::Activation a) const {
+    if (a > fb::Activation::MAX) return fail(op_name_ + ": unknown activation");
+    return Status();
+  }
+
+  const fb::Model& g_;
+  size_t weights_size_;
+  std::string where_;
+  std::vector<Shape> shapes_;
+  std::vector<bool> produced_;
+  std::vector<bool> has_views_;
+  std::string op_name_;
+};
+
+}  // namespace
+
+Status check_model_graph(const fb::Model& graph, size_t weights_size, const std::string& where) {
+  return GraphChecker(graph, weights_size, where).check();
+}
+
+}  // namespace egp

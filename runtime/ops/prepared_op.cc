@@ -1,0 +1,22 @@
+#include "runtime/ops/prepared_op.h"
+
+namespace egp {
+
+std::string OpContext::describe() const {
+  return "op '" + (op->name() ? op->name()->str() : std::string()) + "' (" + fb::EnumNameOpParams(op->params_type()) + ")";
+}
+
+size_t tensor_elements(const fb::Tensor& t) {
+  size_t n = 1;
+  for (int32_t d : *t.shape()) n *= static_cast<size_t>(d);
+  return n;
+}
+
+int tensor_dim(const fb::Tensor& t, int i) { return t.shape()->Get(static_cast<uint32_t>(i)); }
+
+void parallel_for(pthreadpool_t pool, size_t range, size_t tile, pthreadpool_task_1d_tile_1d_t fn, void* context) {
+  if (range == 0) return;
+  pthreadpool_parallelize_1d_tile_1d(pool, fn, context, range, tile, /*flags=*/0);
+}
+
+}  // namespace egp

@@ -1,0 +1,47 @@
+// The per-op interface between Session and the op implementations in runtime/ops/.
+//
+// create_*_op runs at prepare: it resolves every tensor to its arena address, creates and sets
+// up XNNPACK operators (packing weights), and fixes all parameters. PreparedOp::run then only
+// computes: no allocation, no logging, no checks of anything load or prepare already checked.
+#pragma once
+
+#include <pthreadpool.h>
+
+#include <memory>
+#include <string>
+
+#include "kernels/kernel_table.h"
+#include "runtime/model.h"
+#include "runtime/status.h"
+
+namespace egp {
+
+class PreparedOp {
+ public:
+  virtual ~PreparedOp() = default;
+  virtual Status run(pthreadpool_t threadpool) = 0;
+};
+
+struct OpContext {
+  const Model* model;
+  const fb::Op* op;
+  float* const* tensor_data;  // arena address of every tensor (nullptr when not stored)
+  pthreadpool_t threadpool;   // the session's pool (nullptr = caller's thread)
+  const kernels::KernelTable* kernels;
+
+  const fb::Tensor& tensor(int32_t index) const { return model->tensor(index); }
+  float* input(uint32_t i) const { return tensor_data[op->inputs()->Get(i)]; }
+  float* output(uint32_t i = 0) const { return tensor_data[op->outputs()->Get(i)]; }
+  const fb::Tensor& input_tensor(uint32_t i) const { return tensor(op->inputs()->Get(i)); }
+  const fb::Tensor& output_tensor(uint32_t i = 0) const { return tensor(op->outputs()->Get(i)); }
+  // "op 12 'Conv_34'", for error messages.
+  std::string describe() const;
+};
+
+size_t tensor_elements(const fb::Tensor& t);
+int tensor_dim(const fb::Tensor& t, int i);
+
+// Runs fn(context, begin, count) over [0, range) in tiles on the pool.
+void parallel_for(pthreadpool_t pool, size_t range, size_t tile, pthreadpool_task_1d_tile_1d_t fn, void* context);
+
+}  // namespace egp

@@ -1,0 +1,77 @@
+#include "runtime/ops/xnn_convolution.h"
+
+#include <limits>
+
+namespace egp {
+namespace {
+
+class XnnConvolutionOp final : public PreparedOp {
+ public:
+  XnnConvolutionOp(XnnOperator op, ActivationPass activation) : op_(std::move(op)), activation_(activation) {}
+
+  Status run(pthreadpool_t pool) override {
+    if (xnn_run_operator(op_.get(), pool) != xnn_status_success) return internal_error("xnn_run_operator failed");
+    if (activation_.needed()) activation_.run(pool);
+    return Status();
+  }
+
+ private:
+  XnnOperator op_;
+  ActivationPass activation_;
+};
+
+}  // namespace
+
+Status xnn_check(xnn_status status, const OpContext& ctx, const char* call) {
+  if (status == xnn_status_success) return Status();
+  return internal_error(ctx.describe() + ": " + call + " failed with XNNPACK status " + std::to_string(status));
+}
+
+Status create_xnn_convolution(const OpContext& ctx, const ConvolutionSpec& s, std::unique_ptr<PreparedOp>* out) {
+  const fb::Tensor& in = ctx.input_tensor(0);
+  const fb::Tensor& outt = ctx.output_tensor();
+  const size_t cin = static_cast<size_t>(tensor_dim(in, 3)), cout = static_cast<size_t>(tensor_dim(outt, 3));
+  const size_t groups = s.depthwise ? cin : static_cast<size_t>(s.groups);
+  const float inf = std::numeric_limits<float>::infinity();
+  const float out_min = s.activation == fb::Activation::RELU ? 0.0f : -inf;
+  xnn_operator_t op = nullptr;
+  EGP_RETURN_IF_ERROR(xnn_check(
+      xnn_create_convolution2d_nhwc_f32(
+          static_cast<uint32_t>(s.pad_top), static_cast<uint32_t>(s.pad_right), static_cast<uint32_t>(s.pad_bottom),
+          static_cast<uint32_t>(s.pad_left), static_cast<uint32_t>(s.kernel_h), static_cast<uint32_t>(s.kernel_w),
+          static_cast<uint32_t>(s.stride_h), static_cast<uint32_t>(s.stride_w), 1, 1, static_cast<uint32_t>(groups),
+          cin / groups, cout / groups, cin, cout, ctx.model->buffer_floats(s.weights),
+          s.bias >= 0 ? ctx.model->buffer_floats(s.bias) : nullptr, out_min, inf,
+          s.depthwise ? XNN_FLAG_DEPTHWISE_CONVOLUTION : 0, &op),
+      ctx, "xnn_create_convolution2d_nhwc_f32"));
+  XnnOperator owned(op);
+  EGP_RETURN_IF_ERROR(xnn_check(xnn_setup_convolution2d_nhwc_f32(op, 1, static_cast<size_t>(tensor_dim(in, 1)),
+                                                                 static_cast<size_t>(tensor_dim(in, 2)), ctx.input(0),
+                                                                 ctx.output(), ctx.threadpool),
+                                ctx, "xnn_setup_convolution2d_nhwc_f32"));
+  // XNNPACK packed its own copy: the mapped weight pages are no longer needed.
+  ctx.model->release_buffer(s.weights);
+  if (s.bias >= 0) ctx.model->release_buffer(s.bias);
+  *out = std::make_unique<XnnConvolutionOp>(std::move(owned),
+                                            ActivationPass(s.activation, ctx.output(), tensor_elements(outt), ctx.kernels));
+  return Status();
+}
+
+Status create_conv2d_op(const OpContext& ctx, std::unique_ptr<PreparedOp>* out) {
+  const auto* p = ctx.op->params_as_Conv2D();
+  return create_xnn_convolution(ctx,
+                                {p->kernel_h(), p->kernel_w(), p->stride_h(), p->stride_w(), p->pad_top(), p->pad_left(),
+                                 p->pad_bottom(), p->pad_right(), p->groups(), false, p->weights(), p->bias(),
+                                 p->activation()},
+                                out);
+}
+
+Status create_depthwise_conv2d_op(const OpContext& ctx, std::unique_ptr<PreparedOp>* out) {
+  const auto* p = ctx.op->params_as_DepthwiseConv2D();
+  return create_xnn_convolution(ctx,
+                                {p->kernel_h(), p->kernel_w(), p->stride_h(), p->stride_w(), p->pad_top(), p->pad_left(),
+                                 p->pad_bottom(), p->pad_right(), 1, true, p->weights(), p->bias(), p->activation()},
+                                out);
+}
+
+}  // namespace egp

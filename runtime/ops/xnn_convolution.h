@@ -1,0 +1,51 @@
+// Dense and depthwise convolutions both run as one XNNPACK NHWC convolution operator, created
+// and set up once at prepare (weights are packed then), followed by our activation pass for the
+// activations XNNPACK cannot fuse (sigmoid, swish).
+#pragma once
+
+#include <xnnpack.h>
+
+#include "runtime/ops/activation_pass.h"
+#include "runtime/ops/prepared_op.h"
+
+namespace egp {
+
+struct ConvolutionSpec {
+  int kernel_h, kernel_w, stride_h, stride_w;
+  int pad_top, pad_left, pad_bottom, pad_right;
+  int groups;
+  bool depthwise;
+  int weights, bias;  // buffer indices (bias -1 = none)
+  fb::Activation activation;
+};
+
+Status create_xnn_convolution(const OpContext& ctx, const ConvolutionSpec& spec, std::unique_ptr<PreparedOp>* out);
+
+// Owns an xnn_operator_t.
+class XnnOperator {
+ public:
+  XnnOperator() = default;
+  explicit XnnOperator(xnn_operator_t op) : op_(op) {}
+  ~XnnOperator() { reset(); }
+  XnnOperator(XnnOperator&& o) noexcept : op_(o.op_) { o.op_ = nullptr; }
+  XnnOperator& operator=(XnnOperator&& o) noexcept {
+    if (this != &o) {
+      reset();
+      op_ = o.op_;
+      o.op_ = nullptr;
+    }
+    return *this;
+  }
+  xnn_operator_t get() const { return op_; }
+  void reset() {
+    if (op_) xnn_delete_operator(op_);
+    op_ = nullptr;
+  }
+
+ private:
+  xnn_operator_t op_ = nullptr;
+};
+
+Status xnn_check(xnn_status status, const OpContext& ctx, const char* call);
+
+}  // namespace egp

@@ -1,0 +1,133 @@
+#include "runtime/session.h"
+
+#include <cstdlib>
+#include <map>
+
+#include "kernels/kernel_table.h"
+#include "runtime/arena_plan.h"
+#include "runtime/ops/op_factories.h"
+#include "runtime/xnnpack_setup.h"
+
+namespace egp {
+namespace {
+
+TensorView make_view(const fb::Tensor& t, float* data) {
+  TensorView v;
+  v.name = t.name() ? t.name()->str() : std::string();
+  for (int32_t d : *t.shape()) v.shape.push_back(d);
+  if (t.onnx_shape() && t.onnx_shape()->size() > 0) {
+    for (int32_t d : *t.onnx_shape()) v.onnx_shape.push_back(d);
+  } else {
+    v.onnx_shape = v.shape;
+  }
+  v.data = data;
+  v.elements = 1;
+  for (int64_t d : v.shape) v.elements *= static_cast<size_t>(d);
+  return v;
+}
+
+}  // namespace
+
+Session::~Session() {
+  ops_.clear();  // operators first: they reference the arena and the pool
+  if (threadpool_) pthreadpool_destroy(threadpool_);
+  std::free(arena_);
+}
+
+Status Session::create(const Model& model, const SessionOptions& options, std::unique_ptr<Session>* out) {
+  if (options.threads < 1 || options.threads > 64)
+    return invalid_argument("threads must be 1..64, got " + std::to_string(options.threads));
+  const fb::Model& g = model.graph();
+  if (g.inputs()->size() != 1) return unsupported("the model has " + std::to_string(g.inputs()->size()) + " inputs; sessions take exactly one");
+  std::vector<int> wanted;
+  for (const std::string& name : options.outputs) {
+    const int i = model.find_output(name);
+    if (i < 0) return invalid_argument("the model has no output named '" + name + "'");
+    wanted.push_back(i);
+  }
+  EGP_RETURN_IF_ERROR(ensure_xnnpack_initialized());
+
+  std::unique_ptr<Session> s(new Session());
+  s->model_ = &model;
+  s->threads_ = options.threads;
+  s->profile_ = options.profile;
+  if (options.threads > 1) {
+    s->threadpool_ = pthreadpool_create(static_cast<size_t>(options.threads));
+    if (!s->threadpool_) return internal_error("cannot create a thread pool of " + std::to_string(options.threads));
+  }
+
+  const ArenaPlan plan = plan_arena(g, wanted);
+  s->arena_bytes_ = plan.arena_bytes;
+  s->arena_ = static_cast<float*>(std::aligned_alloc(kArenaAlignment, (plan.arena_bytes + kArenaAlignment - 1) / kArenaAlignment * kArenaAlignment));
+  if (!s->arena_ && plan.arena_bytes) return Status(StatusCode::kOutOfMemory, "cannot allocate the arena of " + std::to_string(plan.arena_bytes) + " bytes");
+  std::vector<float*> tensor_data(g.tensors()->size(), nullptr);
+  for (size_t t = 0; t < tensor_data.size(); ++t)
+    if (plan.tensor_offset[t] >= 0) tensor_data[t] = reinterpret_cast<float*>(reinterpret_cast<char*>(s->arena_) + plan.tensor_offset[t]);
+
+  const size_t xnn_bytes_before = xnnpack_memory_stats().live_bytes;
+  const kernels::KernelTable& kernel_table = kernels::best_kernel_table();
+  for (uint32_t i = 0; i < g.ops()->size(); ++i) {
+    if (!plan.op_enabled[i]) continue;
+    OpContext ctx{&model, g.ops()->Get(i), tensor_data.data(), s->threadpool_, &kernel_table};
+    std::unique_ptr<PreparedOp> op;
+    EGP_RETURN_IF_ERROR(create_prepared_op(ctx, &op));
+    s->ops_.push_back(std::move(op));
+    s->op_type_.push_back(static_cast<int>(ctx.op->params_type()));
+  }
+  s->packed_weight_bytes_ = xnnpack_memory_stats().live_bytes - xnn_bytes_before;
+  s->op_ms_.assign(s->ops_.size(), 0.0);
+
+  const int32_t in = g.inputs()->Get(0);
+  s->input_ = make_view(model.tensor(in), tensor_data[static_cast<size_t>(in)]);
+  for (int32_t t : *g.outputs()) {
+    TensorView v = make_view(model.tensor(t), tensor_data[static_cast<size_t>(t)]);
+    s->outputs_.push_back(std::move(v));
+  }
+  *out = std::move(s);
+  return Status();
+}
+
+Status Session::run(const float* nhwc_input, size_t elements) {
+  if (!nhwc_input) return invalid_argument("input is null");
+  if (elements != input_.elements)
+    return invalid_argument("input has " + std::to_string(elements) + " elements, the model expects " +
+                            std::to_string(input_.elements) + " (NHWC [1," + std::to_string(input_.shape[1]) + "," +
+                            std::to_string(input_.shape[2]) + "," + std::to_string(input_.shape[3]) + "])");
+  if (nhwc_input != input_.data) std::copy(nhwc_input, nhwc_input + elements, input_.data);
+  return run();
+}
+
+Status Session::run() {
+  ++runs_;
+  if (!profile_) {
+    for (auto& op : ops_) EGP_RETURN_IF_ERROR(op->run(threadpool_));
+    return Status();
+  }
+  for (size_t i = 0; i < ops_.size(); ++i) {
+    const auto start = std::chrono::steady_clock::now();
+    EGP_RETURN_IF_ERROR(ops_[i]->run(threadpool_));
+    op_ms_[i] += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  }
+  return Status();
+}
+
+int Session::find_output(const std::string& name) const {
+  for (size_t i = 0; i < outputs_.size(); ++i)
+    if (outputs_[i].name == name) return static_cast<int>(i);
+  return -1;
+}
+
+std::vector<OpTiming> Session::profile() const {
+  std::map<int, OpTiming> by_type;
+  for (size_t i = 0; i < ops_.size(); ++i) {
+    OpTiming& t = by_type[op_type_[i]];
+    t.type = fb::EnumNameOpParams(static_cast<fb::OpParams>(op_type_[i]));
+    t.total_ms += op_ms_[i];
+    t.calls += runs_;
+  }
+  std::vector<OpTiming> r;
+  for (auto& [type, t] : by_type) r.push_back(t);
+  return r;
+}
+
+}  // namespace egp

@@ -1,0 +1,89 @@
+// Session: a prepared model ready to run frame after frame (phases 2 and 3 of 3).
+//
+// Session::create plans the arena once, creates every operator (XNNPACK packs its weights then)
+// and the thread pool. run() executes the op list into that arena: it never allocates and
+// never logs. The model must outlive the session. One session runs one frame at a time; use
+// one session per thread for concurrency.
+#pragma once
+
+#include <pthreadpool.h>
+
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "runtime/model.h"
+#include "runtime/status.h"
+
+namespace egp {
+
+class PreparedOp;
+
+struct SessionOptions {
+  int threads = 1;                   // 1 = run on the caller's thread
+  std::vector<std::string> outputs;  // graph outputs to compute; empty = all
+  bool profile = false;              // record the time of every op
+};
+
+struct TensorView {
+  std::string name;
+  std::vector<int64_t> shape;       // runtime shape (NHWC for 4-D)
+  std::vector<int64_t> onnx_shape;  // as exported (NCHW for feat*)
+  float* data = nullptr;
+  size_t elements = 0;
+};
+
+struct OpTiming {
+  std::string type;  // egp op type, e.g. "Conv2D"
+  double total_ms = 0;
+  uint64_t calls = 0;
+};
+
+class Session {
+ public:
+  static Status create(const Model& model, const SessionOptions& options, std::unique_ptr<Session>* out);
+  ~Session();
+  Session(const Session&) = delete;
+  Session& operator=(const Session&) = delete;
+
+  // The single graph input, NHWC float [1,H,W,3], living in the arena: write it, then run().
+  const TensorView& input() const { return input_; }
+  // Copies an NHWC input in and runs. `elements` must match input().elements.
+  Status run(const float* nhwc_input, size_t elements);
+  // Runs on whatever input() holds.
+  Status run();
+
+  size_t output_count() const { return outputs_.size(); }
+  // Outputs that were not requested in SessionOptions::outputs hold stale data.
+  const TensorView& output(size_t i) const { return outputs_[i]; }
+  // Index of the output with this ONNX name, or -1.
+  int find_output(const std::string& name) const;
+
+  size_t arena_bytes() const { return arena_bytes_; }
+  size_t packed_weight_bytes() const { return packed_weight_bytes_; }
+  size_t enabled_op_count() const { return ops_.size(); }
+  int threads() const { return threads_; }
+  // Per op type, summed over runs since create (only with SessionOptions::profile).
+  std::vector<OpTiming> profile() const;
+
+ private:
+  Session() = default;
+
+  const Model* model_ = nullptr;
+  pthreadpool_t threadpool_ = nullptr;
+  int threads_ = 1;
+  float* arena_ = nullptr;
+  size_t arena_bytes_ = 0;
+  size_t packed_weight_bytes_ = 0;
+  std::vector<std::unique_ptr<PreparedOp>> ops_;
+  std::vector<int> op_type_;  // fb::OpParams of each prepared op
+  TensorView input_;
+  std::vector<TensorView> outputs_;
+  bool profile_ = false;
+  std::vector<double> op_ms_;  // per prepared op, preallocated
+  uint64_t runs_ = 0;
+};
+
+}  // namespace egp

@@ -1,0 +1,63 @@
+// Writes the inputs the C API test and the CLI tests read: the in-memory pose test network as a
+// .egp file, a deterministic 896x504 NV12 frame, and camera files (good and bad).
+//   egp_write_test_inputs DIR
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "tests/platform/pose_test_graph.h"
+
+namespace {
+
+bool write(const std::string& path, const void* data, size_t size) {
+  std::ofstream f(path, std::ios::binary);
+  f.write(static_cast<const char*>(data), static_cast<std::streamsize>(size));
+  return static_cast<bool>(f);
+}
+
+bool write_text(const std::string& path, const std::string& text) { return write(path, text.data(), text.size()); }
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc != 2) {
+    std::fprintf(stderr, "usage: egp_write_test_inputs DIR\n");
+    return 2;
+  }
+  const std::string dir = argv[1];
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  egp::test::PoseGraphOptions g;
+  g.score_bias = 0.5f;
+  const std::vector<uint8_t> model = egp::test::pose_test_graph(g);
+  egp::test::PoseGraphOptions short_head;
+  short_head.short_head = true;
+  const std::vector<uint8_t> bad_model = egp::test::pose_test_graph(short_head);
+  // NV12 896x504: a smooth gradient with a bright square, chroma varying slowly.
+  const int w = 896, h = 504;
+  std::vector<uint8_t> frame(static_cast<size_t>(w) * h * 3 / 2);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const bool square = x > 500 && x < 620 && y > 150 && y < 270;
+      frame[static_cast<size_t>(y) * w + x] = static_cast<uint8_t>(square ? 220 : 40 + (x + y) % 160);
+    }
+  for (int y = 0; y < h / 2; ++y)
+    for (int x = 0; x < w / 2; ++x) {
+      frame[static_cast<size_t>(w) * h + static_cast<size_t>(y) * w + 2 * x] = static_cast<uint8_t>(100 + x % 56);
+      frame[static_cast<size_t>(w) * h + static_cast<size_t>(y) * w + 2 * x + 1] = static_cast<uint8_t>(150 - y % 40);
+    }
+  const bool ok = write(dir + "/pose_test_graph.egp", model.data(), model.size()) &&
+                  write(dir + "/pose_test_graph_short_head.egp", bad_model.data(), bad_model.size()) &&
+                  write(dir + "/frame_896x504.nv12", frame.data(), frame.size()) &&
+                  write_text(dir + "/camera_params_hololens2.txt",
+                             "687.7084133264314 688.8967461985196 435.87585657815976 242.48218786961218 1000 1.0\n") &&
+                  write_text(dir + "/camera_params_missing.txt", "687.7 688.9 435.9\n") &&
+                  write_text(dir + "/camera_params_nan.txt", "687.7 nan 435.9 242.5 1000 1\n");
+  if (!ok) {
+    std::fprintf(stderr, "egp_write_test_inputs: cannot write into %s\n", dir.c_str());
+    return 1;
+  }
+  return 0;
+}

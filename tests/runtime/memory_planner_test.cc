@@ -1,0 +1,63 @@
+// The static memory planner: overlapping lifetimes never share bytes, disjoint ones do, and the
+// arena is no larger than the sum of the buffers.
+#include <doctest/doctest.h>
+
+#include <algorithm>
+
+#include "runtime/memory_planner.h"
+#include "tests/support/test_random.h"
+
+namespace egp {
+namespace {
+
+bool overlap(size_t a, size_t an, size_t b, size_t bn) { return a < b + bn && b < a + an; }
+
+TEST_CASE("plan_memory reuses bytes of buffers whose lifetimes do not overlap") {
+  // a chain: 0 -> 1 -> 2; buffer 0 dies before buffer 2 is born.
+  std::vector<BufferRequest> r = {{1000, 0, 1}, {1000, 1, 2}, {1000, 2, 3}};
+  MemoryPlan p = plan_memory(r, 64);
+  CHECK(p.offsets[0] == p.offsets[2]);
+  CHECK(p.offsets[0] != p.offsets[1]);
+  CHECK(p.arena_bytes == 2 * 1024);
+}
+
+TEST_CASE("plan_memory fills the smallest gap that fits") {
+  // Big buffers pinned at both ends of time leave a gap only a small buffer fits.
+  std::vector<BufferRequest> r = {{4096, 0, 10}, {1024, 0, 1}, {4096, 0, 10}, {512, 5, 6}};
+  MemoryPlan p = plan_memory(r, 64);
+  CHECK(p.offsets[3] == p.offsets[1]);  // reuses the dead 1024-byte slot, not fresh space
+  CHECK(p.arena_bytes == 4096 * 2 + 1024);
+}
+
+TEST_CASE("plan_memory never overlaps live buffers (randomized)") {
+  auto rng = test::make_rng(11);
+  for (int round = 0; round < 200; ++round) {
+    const int n = test::random_int(rng, 1, 60);
+    std::vector<BufferRequest> r(static_cast<size_t>(n));
+    size_t total = 0;
+    for (auto& b : r) {
+      b.bytes = static_cast<size_t>(test::random_int(rng, 0, 5000));
+      b.first_use = test::random_int(rng, -1, 40);
+      b.last_use = b.first_use + test::random_int(rng, 0, 10);
+      total += (b.bytes + 63) / 64 * 64;
+    }
+    MemoryPlan p = plan_memory(r, 64);
+    CHECK(p.arena_bytes <= total);
+    for (int i = 0; i < n; ++i) {
+      const size_t ui = static_cast<size_t>(i);
+      CHECK(p.offsets[ui] % 64 == 0);
+      CHECK(p.offsets[ui] + r[ui].bytes <= p.arena_bytes);
+      for (int j = i + 1; j < n; ++j) {
+        const size_t uj = static_cast<size_t>(j);
+        const bool live_together = r[ui].first_use <= r[uj].last_use && r[uj].first_use <= r[ui].last_use;
+        if (live_together && r[ui].bytes && r[uj].bytes) {
+          INFO("round " << round << " buffers " << i << " and " << j);
+          CHECK_FALSE(overlap(p.offsets[ui], r[ui].bytes, p.offsets[uj], r[uj].bytes));
+        }
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace egp

@@ -1,0 +1,33 @@
+// Builds small .egp files in memory for runtime tests and fuzz seeds: tensors, weight buffers
+// and ops go in, the bytes of a complete file (header + flatbuffer + weights) come out.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "runtime/format/egp_generated.h"
+
+namespace egp::test {
+
+class EgpBuilder {
+ public:
+  flatbuffers::FlatBufferBuilder& fbb() { return fbb_; }
+
+  int add_tensor(const std::string& name, const std::vector<int32_t>& shape, const std::vector<int32_t>& onnx_shape = {},
+                 int view_of = -1, int64_t view_offset = 0);
+  int add_buffer(const std::vector<float>& values);
+  // params: an offset made with fb::CreateConv2D(fbb(), ...) etc.
+  void add_op(fb::OpParams type, flatbuffers::Offset<void> params, const std::vector<int32_t>& inputs,
+              const std::vector<int32_t>& outputs, const std::string& name);
+  std::vector<uint8_t> finish(const std::vector<int32_t>& inputs, const std::vector<int32_t>& outputs);
+
+ private:
+  flatbuffers::FlatBufferBuilder fbb_;
+  std::vector<flatbuffers::Offset<fb::Tensor>> tensors_;
+  std::vector<flatbuffers::Offset<fb::Op>> ops_;
+  std::vector<flatbuffers::Offset<fb::Buffer>> buffers_;
+  std::vector<uint8_t> weights_;
+};
+
+}  // namespace egp::test

@@ -1,0 +1,86 @@
+#include "tests/support/tiny_graphs.h"
+
+#include "tests/support/egp_builder.h"
+
+namespace egp::test {
+namespace {
+
+std::vector<float> ramp(size_t n, float scale) {
+  std::vector<float> v(n);
+  for (size_t i = 0; i < n; ++i) v[i] = scale * (static_cast<float>((i * 7919) % 23) - 11.0f) / 11.0f;
+  return v;
+}
+
+}  // namespace
+
+std::vector<uint8_t> conv_swish_pool_graph() {
+  EgpBuilder b;
+  const int in = b.add_tensor("input", {1, 6, 6, 3}, {1, 3, 6, 6});
+  const int c = b.add_tensor("conv", {1, 3, 3, 4});
+  const int p = b.add_tensor("pool", {1, 2, 2, 4});
+  const int w = b.add_buffer(ramp(4 * 3 * 3 * 3, 0.3f));
+  const int bias = b.add_buffer(ramp(4, 0.1f));
+  b.add_op(fb::OpParams::Conv2D,
+           fb::CreateConv2D(b.fbb(), 3, 3, 2, 2, 0, 0, 1, 1, 1, w, bias, fb::Activation::SWISH).Union(), {in}, {c}, "conv");
+  b.add_op(fb::OpParams::MaxPool2D, fb::CreateMaxPool2D(b.fbb(), 3, 3, 2, 2, 1, 1, 1, 1).Union(), {c}, {p}, "pool");
+  return b.finish({in}, {p});
+}
+
+std::vector<uint8_t> se_block_graph() {
+  EgpBuilder b;
+  const int in = b.add_tensor("input", {1, 5, 5, 8});
+  const int dw = b.add_tensor("dw", {1, 5, 5, 8});
+  const int g = b.add_tensor("gap", {1, 1, 1, 8});
+  const int r = b.add_tensor("reduce", {1, 1, 1, 2});
+  const int s = b.add_tensor("gate", {1, 1, 1, 8});
+  const int y = b.add_tensor("scaled", {1, 5, 5, 8});
+  const int o = b.add_tensor("out", {1, 5, 5, 8});
+  const int wd = b.add_buffer(ramp(9 * 8, 0.2f));
+  const int w1 = b.add_buffer(ramp(2 * 8, 0.5f));
+  const int b1 = b.add_buffer(ramp(2, 0.1f));
+  const int w2 = b.add_buffer(ramp(8 * 2, 0.5f));
+  const int b2 = b.add_buffer(ramp(8, 0.1f));
+  b.add_op(fb::OpParams::DepthwiseConv2D,
+           fb::CreateDepthwiseConv2D(b.fbb(), 3, 3, 1, 1, 1, 1, 1, 1, wd, -1, fb::Activation::SWISH).Union(), {in}, {dw}, "dw");
+  b.add_op(fb::OpParams::GlobalAveragePool, fb::CreateGlobalAveragePool(b.fbb()).Union(), {dw}, {g}, "gap");
+  b.add_op(fb::OpParams::Conv2D, fb::CreateConv2D(b.fbb(), 1, 1, 1, 1, 0, 0, 0, 0, 1, w1, b1, fb::Activation::SWISH).Union(),
+           {g}, {r}, "se_reduce");
+  b.add_op(fb::OpParams::Conv2D, fb::CreateConv2D(b.fbb(), 1, 1, 1, 1, 0, 0, 0, 0, 1, w2, b2, fb::Activation::SIGMOID).Union(),
+           {r}, {s}, "se_expand");
+  b.add_op(fb::OpParams::Mul, fb::CreateMul(b.fbb()).Union(), {dw, s}, {y}, "se_scale");
+  b.add_op(fb::OpParams::Add, fb::CreateAdd(b.fbb()).Union(), {y, in}, {o}, "residual");
+  return b.finish({in}, {o});
+}
+
+std::vector<uint8_t> fusion_graph() {
+  EgpBuilder b;
+  const int in = b.add_tensor("input", {1, 4, 4, 2}, {1, 2, 4, 4});
+  const int small = b.add_tensor("small", {1, 2, 2, 2});
+  const int up = b.add_tensor("up", {1, 8, 8, 2});
+  const int sw = b.add_tensor("sw", {1, 8, 8, 2});
+  const int big = b.add_tensor("big", {1, 8, 8, 2});
+  const int fused = b.add_tensor("fused", {1, 4, 4, 2});
+  const int pooled = b.add_tensor("pooled", {1, 4, 4, 2});
+  const int prod = b.add_tensor("prod", {1, 4, 4, 2});
+  const int flat = b.add_tensor("head", {1, 32, 2}, {1, 32, 2});
+  const int view = b.add_tensor("head_level", {1, 4, 4, 4}, {}, flat, 0);
+  const int hw = b.add_buffer(ramp(4 * 2, 0.7f));
+  b.add_op(fb::OpParams::MaxPool2D, fb::CreateMaxPool2D(b.fbb(), 3, 3, 2, 2, 0, 0, 1, 1).Union(), {in}, {small}, "down");
+  b.add_op(fb::OpParams::Upsample, fb::CreateUpsample(b.fbb()).Union(), {in}, {up}, "up");
+  b.add_op(fb::OpParams::Swish, fb::CreateSwish(b.fbb()).Union(), {up}, {sw}, "swish");
+  b.add_op(fb::OpParams::Sigmoid, fb::CreateSigmoid(b.fbb()).Union(), {sw}, {big}, "sigmoid");
+  b.add_op(fb::OpParams::WeightedSum,
+           fb::CreateWeightedSum(b.fbb(), b.fbb().CreateVector(std::vector<float>{0.3f, 0.5f, 0.2f}),
+                                 b.fbb().CreateVector(std::vector<fb::FuseInput>{
+                                     fb::FuseInput::IDENTITY, fb::FuseInput::UPSAMPLE2X, fb::FuseInput::MAXPOOL3X3S2}))
+               .Union(),
+           {in, small, big}, {fused}, "fuse");
+  b.add_op(fb::OpParams::MaxPool2D, fb::CreateMaxPool2D(b.fbb(), 3, 3, 1, 1, 1, 1, 1, 1, fb::PadValue::NEG_INF).Union(),
+           {fused}, {pooled}, "pool_neg_inf");
+  b.add_op(fb::OpParams::Mul, fb::CreateMul(b.fbb()).Union(), {pooled, fused}, {prod}, "mul");
+  b.add_op(fb::OpParams::Conv2D, fb::CreateConv2D(b.fbb(), 1, 1, 1, 1, 0, 0, 0, 0, 1, hw, -1, fb::Activation::SIGMOID).Union(),
+           {prod}, {view}, "head_conv");
+  return b.finish({in}, {flat, fused});
+}
+
+}  // namespace egp::test

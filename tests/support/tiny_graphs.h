@@ -1,0 +1,17 @@
+// Small .egp graphs that exercise every op type, shared by the runtime tests and the fuzz seeds.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+namespace egp::test {
+
+// conv 3x3/2 (TF-SAME pads 0,0,1,1) + swish -> zero-padded max-pool 3x3/2 (pads 1,1,1,1 on 3x3).
+std::vector<uint8_t> conv_swish_pool_graph();
+// depthwise 3x3 -> SE (global average pool, 1x1 conv + sigmoid, channel scale) -> residual add.
+std::vector<uint8_t> se_block_graph();
+// max-pool, upsample, swish, sigmoid -> weighted sum (identity + upsample2x + maxpool3x3s2, swish) and a head conv writing
+// into a view of a flat output; also a -inf padded max-pool and a same-shape multiply.
+std::vector<uint8_t> fusion_graph();
+
+}  // namespace egp::test

@@ -1,0 +1,11 @@
+# Cross-compiling for ARM64 Linux with clang 14, reusing the gcc cross toolchain's libstdc++ and
+# linking with lld. See aarch64-linux-gnu.cmake for the prefix and the emulator.
+set(CMAKE_SYSTEM_NAME Linux)
+set(CMAKE_SYSTEM_PROCESSOR aarch64)
+set(CMAKE_C_COMPILER clang)
+set(CMAKE_CXX_COMPILER clang++)
+set(CMAKE_C_COMPILER_TARGET aarch64-linux-gnu)
+set(CMAKE_CXX_COMPILER_TARGET aarch64-linux-gnu)
+set(CMAKE_EXE_LINKER_FLAGS_INIT "-fuse-ld=lld")
+set(CMAKE_SHARED_LINKER_FLAGS_INIT "-fuse-ld=lld")
+include(${CMAKE_CURRENT_LIST_DIR}/aarch64-common.cmake)

@@ -1,0 +1,12 @@
+# Cross-compiling for ARM64 Linux with Debian's gcc cross toolchain (crossbuild-essential-arm64).
+# XNNPACK, pthreadpool and cpuinfo for arm64 cannot be multiarch-installed beside the amd64 ones,
+# so tools/fetch_arm64_prefix.sh unpacks them into a prefix given by EGP_ARM64_PREFIX (default
+# <source>/build/arm64-prefix). Tests run under qemu-aarch64 through CMAKE_CROSSCOMPILING_EMULATOR.
+set(CMAKE_SYSTEM_NAME Linux)
+set(CMAKE_SYSTEM_PROCESSOR aarch64)
+set(CMAKE_C_COMPILER aarch64-linux-gnu-gcc)
+set(CMAKE_CXX_COMPILER aarch64-linux-gnu-g++)
+# gcc-12 cross (12.2.0-14cross1) has an internal compiler error in the vectoriser at -O3.
+set(CMAKE_C_FLAGS_RELEASE "-O2 -DNDEBUG" CACHE STRING "")
+set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG" CACHE STRING "")
+include(${CMAKE_CURRENT_LIST_DIR}/aarch64-common.cmake)

@@ -1,0 +1,42 @@
+# Finds the Debian 12 packages the build uses and wraps each in an imported target.
+# XNNPACK, pthreadpool and cpuinfo ship no usable CMake config (cpuinfo's is broken, see
+# ../shared/reference/env-notes.md), and OpenCV's config lives only in the huge libopencv-dev,
+# so those are found by path. A cross build adds its arm64 prefix through CMAKE_FIND_ROOT_PATH.
+
+function(egp_find_library target header lib_name)
+  find_path(${target}_INCLUDE_DIR ${header} PATH_SUFFIXES ${ARGN})
+  find_library(${target}_LIBRARY ${lib_name})
+  if(NOT ${target}_INCLUDE_DIR OR NOT ${target}_LIBRARY)
+    message(FATAL_ERROR "egopose: ${lib_name} not found (header ${header}). "
+                        "Run tools/setup.sh, which installs the Debian packages.")
+  endif()
+  add_library(egp::${target} UNKNOWN IMPORTED)
+  set_target_properties(egp::${target} PROPERTIES
+    IMPORTED_LOCATION "${${target}_LIBRARY}"
+    INTERFACE_INCLUDE_DIRECTORIES "${${target}_INCLUDE_DIR}")
+endfunction()
+
+egp_find_library(pthreadpool pthreadpool.h pthreadpool)
+egp_find_library(cpuinfo cpuinfo.h cpuinfo)
+egp_find_library(xnnpack xnnpack.h XNNPACK)
+# xnnpack.h includes pthreadpool.h; libXNNPACK needs both at link time.
+set_property(TARGET egp::xnnpack APPEND PROPERTY INTERFACE_LINK_LIBRARIES egp::pthreadpool egp::cpuinfo)
+
+egp_find_library(opencv_core opencv2/core.hpp opencv_core opencv4)
+egp_find_library(opencv_imgproc opencv2/imgproc.hpp opencv_imgproc opencv4)
+set_property(TARGET egp::opencv_imgproc APPEND PROPERTY INTERFACE_LINK_LIBRARIES egp::opencv_core)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(FlatBuffers CONFIG REQUIRED)
+find_package(Threads REQUIRED)
+
+# flatc runs on the build machine, also when cross-compiling.
+find_program(EGP_FLATC flatc REQUIRED)
+
+if(EGP_BUILD_TESTS)
+  find_package(doctest CONFIG REQUIRED)
+endif()
+if(EGP_BUILD_CONVERTER)
+  find_package(ONNX CONFIG REQUIRED)
+  find_package(Protobuf REQUIRED)
+endif()

@@ -1,0 +1,1 @@
+"""Python-side tooling for the egopose runtime (model definition, ONNX export, anchors)."""
