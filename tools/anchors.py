@@ -3,7 +3,8 @@
 
 Anchors are the EfficientPose/RetinaNet ones: levels P3..P7 (strides 8..128), base size
 4 * stride, ratios (h/w) [1, 0.5, 2], scales 2^(0, 1/3, 2/3) stored as float32, anchor
-a = scale_idx * 3 + ratio_idx; math in float64, result cast to float32; order P3..P7,
+a = ratio_idx * 3 + scale_idx (keras-retinanet's generate_anchors tiles the scales and repeats
+the ratios; spec §6 states the transposed order, which disagrees with that code); math in float64, result cast to float32; order P3..P7,
 then row, column, anchor. Files are one line of numpy savetxt '%.18e' values, row-major.
 
   /usr/bin/python3 tools/anchors.py --size 256 --size 512 --camera-params --out-dir DIR
@@ -51,11 +52,11 @@ def level_offsets(size):
 
 
 def _base_boxes(base_size):
-    """(9, 4) float64 boxes centred on 0, anchor a = scale_idx * 3 + ratio_idx."""
+    """(9, 4) float64 boxes centred on 0, anchor a = ratio_idx * 3 + scale_idx."""
     boxes = np.zeros((ANCHORS_PER_LOCATION, 4))
     for a in range(ANCHORS_PER_LOCATION):
-        scale = np.float64(SCALES[a // len(RATIOS)])
-        ratio = np.float64(RATIOS[a % len(RATIOS)])
+        scale = np.float64(SCALES[a % len(SCALES)])
+        ratio = np.float64(RATIOS[a // len(SCALES)])
         side = base_size * scale
         # Width from the square's area, then height = width * ratio: the original's
         # order of operations, which keeps the float64 rounding identical.

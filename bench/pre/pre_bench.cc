@@ -7,6 +7,7 @@
 
 #include <cstdio>
 #include <map>
+#include <utility>
 #include <random>
 #include <string>
 #include <vector>
@@ -80,26 +81,32 @@ class RatioReporter : public benchmark::ConsoleReporter {
  public:
   void ReportRuns(const std::vector<Run>& runs) override {
     ConsoleReporter::ReportRuns(runs);
+    // Single runs by name; with --benchmark_repetitions the median aggregate (reported last) wins.
     for (const Run& r : runs) {
-      if (r.error_occurred || r.run_type != Run::RT_Iteration) continue;
-      times_[r.benchmark_name()] = r.GetAdjustedRealTime();
+      if (r.error_occurred) continue;
+      if (r.run_type == Run::RT_Iteration) {
+        times_[r.run_name.str()] = {r.GetAdjustedRealTime(), r.GetAdjustedCPUTime()};
+      } else if (r.aggregate_name == "median") {
+        times_[r.run_name.str()] = {r.GetAdjustedRealTime(), r.GetAdjustedCPUTime()};
+      }
     }
   }
   void Finalize() override {
     ConsoleReporter::Finalize();
-    std::printf("\nOpenCV twin / Preprocessor (real time, same frame, 1 thread):\n");
+    std::printf("\nOpenCV twin / Preprocessor (same frame, 1 thread; real and CPU time in ms):\n");
     for (const auto& [name, ours] : times_) {
       if (name.rfind("BM_Ours/", 0) != 0) continue;
       const std::string twin = "BM_OpenCvTwin/" + name.substr(8);
       auto it = times_.find(twin);
-      if (it == times_.end() || ours <= 0) continue;
-      std::printf("  %-24s ours %8.3f ms  twin %8.3f ms  ratio %5.1fx\n", name.substr(8).c_str(), ours, it->second,
-                  it->second / ours);
+      if (it == times_.end() || ours.first <= 0 || ours.second <= 0) continue;
+      std::printf("  %-14s ours %7.3f real %7.3f cpu   twin %7.3f real %7.3f cpu   twin/ours %4.1fx real %4.1fx cpu\n",
+                  name.substr(8).c_str(), ours.first, ours.second, it->second.first, it->second.second,
+                  it->second.first / ours.first, it->second.second / ours.second);
     }
   }
 
  private:
-  std::map<std::string, double> times_;
+  std::map<std::string, std::pair<double, double>> times_;  // real, cpu (ms)
 };
 
 }  // namespace

@@ -208,6 +208,7 @@ int demo_command(int argc, char** argv) {
               model_path.c_str(), engine->input_size(), engine->input_size(), engine->anchor_count(), threads, frames,
               kWidth, kHeight, args.has("async") ? ", async at 30 fps" : "");
   std::printf("camera: HoloLens 2 PV intrinsics; crop %d px (focal-matched), tracking on, consistent decoding\n", crop.size);
+  std::printf("(poses are meaningful only with trained weights; tools/make_default_model.sh bundles the seeded stand-in)\n");
   return args.has("async") ? run_async(std::move(engine), frames) : run_sync(*engine, frames);
 }
 

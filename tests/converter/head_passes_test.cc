@@ -151,7 +151,9 @@ TEST_CASE("head_output_views: level convs write straight into their slice of the
     CHECK(count_onnx(graph, {"Transpose", "Reshape", "Concat"}) == 0);
     // Levels are 16x16 and 8x8 with 9 anchors.
     const std::vector<std::pair<std::string, int64_t>> heads = {{"regression", 4}, {"classification", 1}, {"translation_raw", 3}};
-    for (const auto& [head, k] : heads) {
+    for (const auto& entry : heads) {
+      const std::string& head = entry.first;  // not a structured binding: clang 14 cannot capture those
+      const int64_t k = entry.second;
       CAPTURE(head);
       const ValueId out = output_named(graph, head);
       CHECK(graph.value(out).flat);

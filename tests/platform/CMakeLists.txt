@@ -12,7 +12,7 @@ egp_add_test_binary(egp_async_engine_tests async_engine_test.cc pose_test_graph.
 target_link_libraries(egp_async_engine_tests PRIVATE egp_engine)
 
 # No allocation per frame after warm-up; replaces the global operator new, so it is its own binary.
-egp_add_test_binary(egp_platform_allocation_tests allocation_test.cc pose_test_graph.cc)
+egp_add_test_binary(egp_platform_allocation_tests allocation_test.cc pose_test_graph.cc ../support/counting_allocator.cc)
 target_link_libraries(egp_platform_allocation_tests PRIVATE egp_engine)
 
 # Inputs for the C API and CLI tests (test network .egp, an NV12 frame, camera files), written

@@ -1,55 +1,12 @@
 // No allocation per frame after warm-up: pre-processing, the synchronous engine, and the async
-// submit path (its own binary: it replaces the global operator new to count allocations).
+// submit path (its own binary: it links the counting operator new).
 #include <doctest/doctest.h>
-
-#include <atomic>
-#include <cstddef>
-#include <cstdlib>
-#include <new>
 
 #include "platform/engine/async_pose_engine.h"
 #include "tests/platform/frame_gen.h"
 #include "tests/platform/pose_test_graph.h"
+#include "tests/support/counting_allocator.h"
 #include "tests/support/test_random.h"
-
-namespace {
-std::atomic<uint64_t> g_news{0};
-thread_local uint64_t t_news = 0;
-}  // namespace
-
-// Every form of the global allocation functions is replaced, so that whatever allocates is
-// counted and whatever frees matches (also under AddressSanitizer).
-namespace {
-void* counted_alloc(size_t n, size_t align) {
-  ++g_news;
-  ++t_news;
-  if (align <= alignof(std::max_align_t)) return std::malloc(n ? n : 1);
-  return std::aligned_alloc(align, (n + align - 1) / align * align);
-}
-}  // namespace
-
-void* operator new(size_t n) {
-  if (void* p = counted_alloc(n, 0)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](size_t n) { return operator new(n); }
-void* operator new(size_t n, const std::nothrow_t&) noexcept { return counted_alloc(n, 0); }
-void* operator new[](size_t n, const std::nothrow_t&) noexcept { return counted_alloc(n, 0); }
-void* operator new(size_t n, std::align_val_t a) {
-  if (void* p = counted_alloc(n, static_cast<size_t>(a))) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](size_t n, std::align_val_t a) { return operator new(n, a); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, size_t) noexcept { std::free(p); }
-void operator delete[](void* p, size_t) noexcept { std::free(p); }
-void operator delete(void* p, const std::nothrow_t&) noexcept { std::free(p); }
-void operator delete[](void* p, const std::nothrow_t&) noexcept { std::free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete(void* p, size_t, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, size_t, std::align_val_t) noexcept { std::free(p); }
 
 namespace egp {
 namespace {
@@ -74,12 +31,12 @@ TEST_CASE("allocation: Preprocessor::run allocates nothing once it has seen the 
   std::vector<float> out(3 * 256 * 256);
   Preprocessor pre;
   REQUIRE(pre.run(f.frame, centre_crop(896, 504, 504), 256, out.data()).ok());  // warm-up, largest
-  const uint64_t before = g_news.load();
+  const uint64_t before = test::allocation_count();
   for (int size : {367, 256, 504, 300}) {
     const Status st = pre.run(f.frame, centre_crop(896, 504, size), 256, out.data());
     CHECK(st.ok());
   }
-  CHECK(g_news.load() - before == 0);
+  CHECK(test::allocation_count() - before == 0);
 }
 
 TEST_CASE("allocation: PoseEngine::estimate allocates nothing after the first frame") {
@@ -94,9 +51,9 @@ TEST_CASE("allocation: PoseEngine::estimate allocates nothing after the first fr
   bool all_ok = true;
   for (int i = 0; i < 20; ++i) {
     f.frame.timestamp_ns = 1 + 33333333LL * (i + 1);
-    const uint64_t before = g_news.load();
+    const uint64_t before = test::allocation_count();
     all_ok = engine->estimate(f.frame, &r).ok() && all_ok;
-    allocations += g_news.load() - before;
+    allocations += test::allocation_count() - before;
   }
   CHECK(all_ok);
   CHECK(allocations == 0);
@@ -111,13 +68,13 @@ TEST_CASE("allocation: AsyncPoseEngine::submit allocates nothing once its three 
     REQUIRE(engine->submit(f.frame).ok());
     REQUIRE(engine->wait_idle(60000));
   }
-  const uint64_t thread_before = t_news;
-  const uint64_t global_before = g_news.load();
+  const uint64_t thread_before = test::thread_allocation_count();
+  const uint64_t global_before = test::allocation_count();
   bool all_ok = true;
   for (int i = 0; i < 50; ++i) all_ok = engine->submit(f.frame).ok() && all_ok;
-  const uint64_t submit_allocations = t_news - thread_before;
+  const uint64_t submit_allocations = test::thread_allocation_count() - thread_before;
   const bool idle = engine->wait_idle(60000);
-  const uint64_t all_allocations = g_news.load() - global_before;  // the worker's frames too
+  const uint64_t all_allocations = test::allocation_count() - global_before;  // the worker's frames too
   CHECK(all_ok);
   CHECK(idle);
   CHECK(submit_allocations == 0);

@@ -58,7 +58,7 @@ class AnchorTest(unittest.TestCase):
             (5, 7, 2, 1, 0), (6, 1, 3, 0, 2), (7, 1, 1, 2, 2)]
         for level, row, col, scale_idx, ratio_idx in cases:
             side = sides[level - 3]
-            a = scale_idx * 3 + ratio_idx
+            a = ratio_idx * 3 + scale_idx  # keras-retinanet order: scales tiled, ratios repeated
             index = offsets[level - 3] + (row * side + col) * 9 + a
             with self.subTest(level=level, row=row, col=col, anchor=a):
                 np.testing.assert_allclose(self.boxes[index],

@@ -2,7 +2,7 @@ egp_add_test_binary(egp_runtime_tests memory_planner_test.cc model_load_test.cc)
 target_link_libraries(egp_runtime_tests PRIVATE egp_runtime)
 
 # Its own binary: it replaces the global operator new to count allocations.
-egp_add_test_binary(egp_run_allocation_tests run_allocation_test.cc)
+egp_add_test_binary(egp_run_allocation_tests run_allocation_test.cc ../support/counting_allocator.cc)
 target_link_libraries(egp_run_allocation_tests PRIVATE egp_runtime)
 
 # The full network against PyTorch: every export in EGP_MODELS_DIR, converted once per run by

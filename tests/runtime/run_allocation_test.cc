@@ -2,29 +2,10 @@
 // while a prepared session runs frame after frame, at 1 and 2 threads.
 #include <doctest/doctest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
-
 #include "runtime/session.h"
 #include "runtime/xnnpack_setup.h"
+#include "tests/support/counting_allocator.h"
 #include "tests/support/tiny_graphs.h"
-
-namespace {
-std::atomic<uint64_t> g_news{0};
-}
-
-// Counting replacements of the global allocation functions (this binary only).
-void* operator new(size_t n) {
-  ++g_news;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](size_t n) { return operator new(n); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, size_t) noexcept { std::free(p); }
-void operator delete[](void* p, size_t) noexcept { std::free(p); }
 
 namespace egp {
 namespace {
@@ -40,10 +21,10 @@ void check_no_allocation(const std::vector<uint8_t>& file, int threads) {
   REQUIRE_MESSAGE(st.ok(), st.to_string());
   for (size_t i = 0; i < session->input().elements; ++i) session->input().data[i] = 0.01f * static_cast<float>(i % 97) - 0.4f;
   REQUIRE(session->run().ok());  // the first run may touch lazily mapped pages, never the heap
-  const uint64_t news = g_news.load();
+  const uint64_t news = test::allocation_count();
   const uint64_t xnn = xnnpack_memory_stats().allocations;
   for (int i = 0; i < 5; ++i) REQUIRE(session->run().ok());
-  CHECK(g_news.load() - news == 0);
+  CHECK(test::allocation_count() - news == 0);
   CHECK(xnnpack_memory_stats().allocations - xnn == 0);
 }
 
@@ -57,11 +38,11 @@ TEST_CASE("run() allocates nothing, at 1 and 2 threads") {
 }
 
 TEST_CASE("the allocation counter counts") {
-  const uint64_t before = g_news.load();
+  const uint64_t before = test::allocation_count();
   // A direct call: new-expressions may legally be elided, operator new calls may not.
   void* p = ::operator new(16);
   ::operator delete(p);
-  CHECK(g_news.load() - before == 1);
+  CHECK(test::allocation_count() - before == 1);
 }
 
 }  // namespace
