@@ -22,6 +22,8 @@ add_library(egp_runtime STATIC
   model_checks.cc
   memory_planner.cc
   arena_plan.cc
+  op_cost.cc
+  page_memory.cc
   xnnpack_setup.cc
   session.cc
   ops/prepared_op.cc

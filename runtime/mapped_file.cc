@@ -65,6 +65,19 @@ Status MappedFile::open(const std::string& path, std::unique_ptr<MappedFile>* ou
   return Status();
 }
 
+void MappedFile::prefetch_range(size_t offset, size_t length) const {
+#ifdef MADV_POPULATE_READ
+  if (!mapped_ || offset >= size_) return;
+  const size_t page = static_cast<size_t>(sysconf(_SC_PAGESIZE));
+  const size_t begin = offset / page * page;
+  const size_t end = std::min(offset + length, size_);
+  madvise(const_cast<uint8_t*>(data_) + begin, end - begin, MADV_POPULATE_READ);  // advisory
+#else
+  (void)offset;
+  (void)length;
+#endif
+}
+
 void MappedFile::release_range(size_t offset, size_t length) const {
   if (!mapped_ || offset >= size_) return;
   const size_t page = static_cast<size_t>(sysconf(_SC_PAGESIZE));
@@ -101,6 +114,7 @@ Status MappedFile::open(const std::string& path, std::unique_ptr<MappedFile>* ou
   return Status();
 }
 
+void MappedFile::prefetch_range(size_t, size_t) const {}
 void MappedFile::release_range(size_t, size_t) const {}
 #endif
 

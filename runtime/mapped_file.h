@@ -22,6 +22,9 @@ class MappedFile {
 
   const uint8_t* data() const { return data_; }
   size_t size() const { return size_; }
+  // Maps the byte range's pages in one call, ahead of a read (one fault per page costs ~16 us
+  // on the VMs we measure on).
+  void prefetch_range(size_t offset, size_t length) const;
   // Tells the OS the byte range will not be read again soon (its pages may be dropped).
   void release_range(size_t offset, size_t length) const;
 

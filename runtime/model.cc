@@ -64,6 +64,11 @@ size_t Model::buffer_bytes(int buffer_index) const {
   return static_cast<size_t>(graph_->buffers()->Get(static_cast<uint32_t>(buffer_index))->size());
 }
 
+void Model::prefetch_buffer(int buffer_index) const {
+  const fb::Buffer* b = graph_->buffers()->Get(static_cast<uint32_t>(buffer_index));
+  file_->prefetch_range(weights_offset_ + static_cast<size_t>(b->offset()), static_cast<size_t>(b->size()));
+}
+
 void Model::release_buffer(int buffer_index) const {
   const fb::Buffer* b = graph_->buffers()->Get(static_cast<uint32_t>(buffer_index));
   file_->release_range(weights_offset_ + static_cast<size_t>(b->offset()), static_cast<size_t>(b->size()));

@@ -27,6 +27,8 @@ class Model {
   size_t buffer_bytes(int buffer_index) const;
   size_t weights_bytes() const { return weights_size_; }
   size_t file_bytes() const { return file_->size(); }
+  // Maps a weight buffer's pages in one go before it is packed.
+  void prefetch_buffer(int buffer_index) const;
   // Drops the pages of a weight buffer once XNNPACK has packed its own copy.
   void release_buffer(int buffer_index) const;
   // Index of the graph input/output with this name, or -1.

@@ -5,6 +5,8 @@
 
 #include "kernels/kernel_table.h"
 #include "runtime/arena_plan.h"
+#include "runtime/op_cost.h"
+#include "runtime/page_memory.h"
 #include "runtime/ops/op_factories.h"
 #include "runtime/xnnpack_setup.h"
 
@@ -31,7 +33,7 @@ TensorView make_view(const fb::Tensor& t, float* data) {
 Session::~Session() {
   ops_.clear();  // operators first: they reference the arena and the pool
   if (threadpool_) pthreadpool_destroy(threadpool_);
-  std::free(arena_);
+  free_pages(arena_, arena_bytes_);
 }
 
 Status Session::create(const Model& model, const SessionOptions& options, std::unique_ptr<Session>* out) {
@@ -58,7 +60,8 @@ Status Session::create(const Model& model, const SessionOptions& options, std::u
 
   const ArenaPlan plan = plan_arena(g, wanted);
   s->arena_bytes_ = plan.arena_bytes;
-  s->arena_ = static_cast<float*>(std::aligned_alloc(kArenaAlignment, (plan.arena_bytes + kArenaAlignment - 1) / kArenaAlignment * kArenaAlignment));
+  // Faulted in now, at prepare, so the first run does not pay for it.
+  s->arena_ = static_cast<float*>(allocate_pages(plan.arena_bytes, /*populate=*/true));
   if (!s->arena_ && plan.arena_bytes) return Status(StatusCode::kOutOfMemory, "cannot allocate the arena of " + std::to_string(plan.arena_bytes) + " bytes");
   std::vector<float*> tensor_data(g.tensors()->size(), nullptr);
   for (size_t t = 0; t < tensor_data.size(); ++t)
@@ -73,6 +76,7 @@ Status Session::create(const Model& model, const SessionOptions& options, std::u
     EGP_RETURN_IF_ERROR(create_prepared_op(ctx, &op));
     s->ops_.push_back(std::move(op));
     s->op_type_.push_back(static_cast<int>(ctx.op->params_type()));
+    s->op_pool_.push_back(op_cost(*ctx.op, g) >= kParallelCostThreshold ? s->threadpool_ : nullptr);
   }
   s->packed_weight_bytes_ = xnnpack_memory_stats().live_bytes - xnn_bytes_before;
   s->op_ms_.assign(s->ops_.size(), 0.0);
@@ -100,12 +104,12 @@ Status Session::run(const float* nhwc_input, size_t elements) {
 Status Session::run() {
   ++runs_;
   if (!profile_) {
-    for (auto& op : ops_) EGP_RETURN_IF_ERROR(op->run(threadpool_));
+    for (size_t i = 0; i < ops_.size(); ++i) EGP_RETURN_IF_ERROR(ops_[i]->run(op_pool_[i]));
     return Status();
   }
   for (size_t i = 0; i < ops_.size(); ++i) {
     const auto start = std::chrono::steady_clock::now();
-    EGP_RETURN_IF_ERROR(ops_[i]->run(threadpool_));
+    EGP_RETURN_IF_ERROR(ops_[i]->run(op_pool_[i]));
     op_ms_[i] += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   }
   return Status();

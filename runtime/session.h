@@ -79,6 +79,7 @@ class Session {
   size_t packed_weight_bytes_ = 0;
   std::vector<std::unique_ptr<PreparedOp>> ops_;
   std::vector<int> op_type_;  // fb::OpParams of each prepared op
+  std::vector<pthreadpool_t> op_pool_;  // the pool, or nullptr for ops too small to split
   TensorView input_;
   std::vector<TensorView> outputs_;
   bool profile_ = false;

@@ -7,26 +7,72 @@
 #include <cstring>
 #include <mutex>
 
+#include "runtime/page_memory.h"
+
 namespace egp {
 namespace {
 
 std::atomic<size_t> g_live_bytes{0};
 std::atomic<uint64_t> g_allocations{0};
 
-// Every block carries a header in front of the user pointer: the pointer malloc returned and
-// the size, so free can find both. 64 bytes keeps the user pointer 64-byte aligned.
-constexpr size_t kHeader = 64;
+// XNNPACK allocates its packed weights and indirection buffers in hundreds of blocks at prepare.
+// They are carved out of huge-page-backed chunks (see page_memory.h for why), bump-allocated; a
+// chunk is returned to the OS when its last block is freed.
+constexpr size_t kChunkBytes = size_t{4} << 20;
+constexpr size_t kHeader = 64;  // keeps user pointers 64-byte aligned
+
+struct Chunk {
+  char* base;
+  size_t size;
+  size_t used;
+  size_t live;  // blocks not yet freed
+};
+
 struct BlockHeader {
-  void* raw;
+  Chunk* chunk;
   size_t size;
 };
 
+std::mutex g_mutex;
+Chunk* g_current = nullptr;  // the chunk new small blocks come from
+
+Chunk* new_chunk(size_t bytes) {
+  void* base = allocate_pages(bytes, /*populate=*/false);
+  if (!base) return nullptr;
+  auto* c = static_cast<Chunk*>(std::malloc(sizeof(Chunk)));
+  if (!c) {
+    free_pages(base, bytes);
+    return nullptr;
+  }
+  *c = Chunk{static_cast<char*>(base), bytes, 0, 0};
+  return c;
+}
+
+void release_chunk(Chunk* c) {
+  free_pages(c->base, c->size);
+  std::free(c);
+}
+
 void* counted_aligned_alloc(size_t alignment, size_t size) {
   if (alignment < kHeader) alignment = kHeader;
-  void* raw = std::malloc(size + alignment + kHeader);
-  if (!raw) return nullptr;
-  uintptr_t user = (reinterpret_cast<uintptr_t>(raw) + kHeader + alignment - 1) & ~(uintptr_t(alignment) - 1);
-  BlockHeader h{raw, size};
+  const size_t need = size + kHeader + alignment;
+  std::lock_guard<std::mutex> lock(g_mutex);
+  Chunk* c = nullptr;
+  if (need > kChunkBytes / 2) {
+    c = new_chunk(need);  // a big block gets a chunk of its own
+  } else {
+    if (!g_current || g_current->used + need > g_current->size) {
+      if (g_current && g_current->live == 0) release_chunk(g_current);
+      g_current = new_chunk(kChunkBytes);
+    }
+    c = g_current;
+  }
+  if (!c) return nullptr;
+  const uintptr_t start = reinterpret_cast<uintptr_t>(c->base) + c->used + kHeader;
+  const uintptr_t user = (start + alignment - 1) & ~(uintptr_t(alignment) - 1);
+  c->used = user + size - reinterpret_cast<uintptr_t>(c->base);
+  ++c->live;
+  const BlockHeader h{c, size};
   std::memcpy(reinterpret_cast<void*>(user - sizeof(BlockHeader)), &h, sizeof(h));
   g_live_bytes += size;
   ++g_allocations;
@@ -41,9 +87,10 @@ BlockHeader header_of(void* p) {
 
 void counted_free(void*, void* p) {
   if (!p) return;
-  BlockHeader h = header_of(p);
+  const BlockHeader h = header_of(p);
   g_live_bytes -= h.size;
-  std::free(h.raw);
+  std::lock_guard<std::mutex> lock(g_mutex);
+  if (--h.chunk->live == 0 && h.chunk != g_current) release_chunk(h.chunk);
 }
 
 void* counted_allocate(void*, size_t size) { return counted_aligned_alloc(kHeader, size); }

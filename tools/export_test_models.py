@@ -3,7 +3,7 @@
 
 Variants are exported in parallel worker processes into --out-dir (default build/models). A
 variant is skipped when its files exist and were made by the same model and export code (a
-stamp holds a hash of tools/model/*.py and the other tools/*.py).
+stamp holds a hash of the model and export code, EXPORT_SOURCES).
 
   /usr/bin/python3 tools/export_test_models.py [--out-dir build/models] [--only NAME ...] [--jobs N]
 """
@@ -25,11 +25,14 @@ VARIANTS = [(op, 256, False) for op in range(9, 18)] + [(11, 256, True), (17, 25
 SUFFIXES = (".onnx", ".input.npy", ".reference.npz")
 
 
+# The code that shapes an export's bytes; a change to any of it re-exports every variant.
+EXPORT_SOURCES = ["tools/export_onnx.py", "tools/onnx_static_pad.py", "tools/dependencies.py", "tools/__init__.py"]
+
+
 def code_hash():
-    """Hash of the code that shapes an export (this script only schedules, so it is left out)."""
     h = hashlib.sha256()
-    sources = sorted((ROOT / "tools" / "model").glob("*.py")) + sorted((ROOT / "tools").glob("*.py"))
-    for path in (p for p in sources if p.name != Path(__file__).name):
+    sources = sorted((ROOT / "tools" / "model").glob("*.py")) + [ROOT / p for p in EXPORT_SOURCES]
+    for path in sources:
         h.update(path.name.encode())
         h.update(path.read_bytes())
     return h.hexdigest()[:16]

@@ -34,6 +34,7 @@ Status create_xnn_convolution(const OpContext& ctx, const ConvolutionSpec& s, st
   const size_t groups = s.depthwise ? cin : static_cast<size_t>(s.groups);
   const float inf = std::numeric_limits<float>::infinity();
   const float out_min = s.activation == fb::Activation::RELU ? 0.0f : -inf;
+  ctx.model->prefetch_buffer(s.weights);
   xnn_operator_t op = nullptr;
   EGP_RETURN_IF_ERROR(xnn_check(
       xnn_create_convolution2d_nhwc_f32(
