@@ -11,7 +11,8 @@ namespace egp {
 
 uint64_t op_cost(const fb::Op& op, const fb::Model& graph);
 
-// Ops cheaper than this run single-threaded even in a multi-threaded session.
-inline constexpr uint64_t kParallelCostThreshold = 1u << 17;
+// Ops cheaper than this run single-threaded even in a multi-threaded session (2^17..2^20 were
+// measured on the opset-13 export at 2 threads; 2^18-2^19 were best, ~10.4 ms vs ~11.8 ms).
+inline constexpr uint64_t kParallelCostThreshold = 1u << 18;
 
 }  // namespace egp
