@@ -13,10 +13,14 @@ namespace {
 // Output rows per parallel tile for the spatial kernels: small maps still split across threads.
 constexpr size_t kRowTile = 2;
 
-class ZeroPadMaxPoolOp final : public PreparedOp {
+// A kernel that writes output rows [begin, end) given its params: split by rows over the pool.
+template <typename Params>
+using RowKernelFn = void (*)(const Params&, const float*, float*, int, int);
+
+template <typename Params, RowKernelFn<Params> kernels::KernelTable::*Kernel>
+class RowParallelOp final : public PreparedOp {
  public:
-  ZeroPadMaxPoolOp(kernels::MaxPoolParams p, const float* in, float* out, const kernels::KernelTable* k)
-      : p_(p), in_(in), out_(out), k_(k) {}
+  RowParallelOp(const Params& p, const float* in, float* out, const kernels::KernelTable* k) : p_(p), in_(in), out_(out), k_(k) {}
   Status run(pthreadpool_t pool) override {
     parallel_for(pool, static_cast<size_t>(p_.out_h), kRowTile, tile, this);
     return Status();
@@ -24,10 +28,10 @@ class ZeroPadMaxPoolOp final : public PreparedOp {
 
  private:
   static void tile(void* self, size_t begin, size_t count) {
-    auto* op = static_cast<ZeroPadMaxPoolOp*>(self);
-    op->k_->maxpool2d_zero(op->p_, op->in_, op->out_, static_cast<int>(begin), static_cast<int>(begin + count));
+    auto* op = static_cast<RowParallelOp*>(self);
+    (op->k_->*Kernel)(op->p_, op->in_, op->out_, static_cast<int>(begin), static_cast<int>(begin + count));
   }
-  kernels::MaxPoolParams p_;
+  Params p_;
   const float* in_;
   float* out_;
   const kernels::KernelTable* k_;
@@ -63,25 +67,8 @@ class GlobalAveragePoolOp final : public PreparedOp {
   const kernels::KernelTable* k_;
 };
 
-class UpsampleOp final : public PreparedOp {
- public:
-  UpsampleOp(kernels::Upsample2xParams p, const float* in, float* out, const kernels::KernelTable* k)
-      : p_(p), in_(in), out_(out), k_(k) {}
-  Status run(pthreadpool_t pool) override {
-    parallel_for(pool, static_cast<size_t>(p_.out_h), kRowTile, tile, this);
-    return Status();
-  }
-
- private:
-  static void tile(void* self, size_t begin, size_t count) {
-    auto* op = static_cast<UpsampleOp*>(self);
-    op->k_->upsample2x_nearest(op->p_, op->in_, op->out_, static_cast<int>(begin), static_cast<int>(begin + count));
-  }
-  kernels::Upsample2xParams p_;
-  const float* in_;
-  float* out_;
-  const kernels::KernelTable* k_;
-};
+using ZeroPadMaxPoolOp = RowParallelOp<kernels::MaxPoolParams, &kernels::KernelTable::maxpool2d_zero>;
+using UpsampleOp = RowParallelOp<kernels::Upsample2xParams, &kernels::KernelTable::upsample2x_nearest>;
 
 }  // namespace
 
