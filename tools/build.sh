@@ -1,6 +1,9 @@
 #!/usr/bin/env bash
-# Configures and builds one flavour into build/<flavour>: release (default) or asan
-# (AddressSanitizer + UndefinedBehaviorSanitizer, built with clang).
+# Configures and builds one flavour into build/<flavour>: release (default), asan
+# (AddressSanitizer + UndefinedBehaviorSanitizer, built with clang), or arm64 (cross-compiled
+# with clang, tests under qemu-aarch64; arm64-gcc: the same with the gcc cross compiler). The
+# arm64 flavours need tools/setup_arm64.sh, and the release build's egopose to convert the
+# parity models (the converter is not cross-built).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 flavour=${1:-release}
@@ -10,7 +13,13 @@ case "$flavour" in
   release) args=(-DCMAKE_BUILD_TYPE=Release) ;;
   asan)    args=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++
                  -DEGP_SANITIZE=address,undefined -DEGP_BUILD_BENCH=OFF) ;;
-  *) echo "build: unknown flavour '$flavour' (release|asan)" >&2; exit 2 ;;
+  arm64|arm64-gcc)
+    toolchain=toolchains/aarch64-linux-gnu-clang.cmake
+    [ "$flavour" = arm64-gcc ] && toolchain=toolchains/aarch64-linux-gnu.cmake
+    args=(-DCMAKE_BUILD_TYPE=Release -DCMAKE_TOOLCHAIN_FILE="$PWD/$toolchain" -DEGP_BUILD_BENCH=OFF
+          -DEGP_ARM64_PREFIX="$PWD/build/arm64-prefix")
+    if [ -x build/release/egopose ]; then args+=(-DEGP_HOST_EGOPOSE="$PWD/build/release/egopose"); fi ;;
+  *) echo "build: unknown flavour '$flavour' (release|asan|arm64|arm64-gcc)" >&2; exit 2 ;;
 esac
 cmake -S . -B "build/$flavour" "${common[@]}" "${args[@]}" >/dev/null
 cmake --build "build/$flavour" -j "$jobs"

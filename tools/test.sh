@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # The whole test suite from a fresh Debian 12 machine: install, export the test models once,
-# then build and run every test in two flavours — Release, and AddressSanitizer +
-# UndefinedBehaviorSanitizer — and print one closing line "N passed, N failed".
+# then build and run every test in three flavours — Release, AddressSanitizer +
+# UndefinedBehaviorSanitizer, and the ARM64 cross build under qemu-aarch64 (after Release, whose
+# egopose converts the models it runs; EGP_TEST_ARM64=0 leaves it out) — and print one closing
+# line "N passed, N failed".
 set -uo pipefail
 cd "$(dirname "$0")/.."
 start=$SECONDS
@@ -35,6 +37,16 @@ run_flavour() {
 
 run_flavour release
 run_flavour asan
+if [ "${EGP_TEST_ARM64:-1}" != 0 ]; then
+  arm64_start=$SECONDS
+  if bash tools/setup_arm64.sh; then
+    run_flavour arm64
+  else
+    echo "test: the arm64 set-up failed"
+    failed=$((failed + 1))
+  fi
+  echo "test: arm64 took $((SECONDS - arm64_start)) s"
+fi
 echo "test: total time $((SECONDS - start)) s"
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]

@@ -31,8 +31,9 @@ target_link_libraries(egopose_capi_test PRIVATE egp_capi m)
 add_test(NAME capi_test COMMAND egopose_capi_test ${EGP_PLATFORM_INPUTS} ${EGP_MODELS_DIR}/egopose_default.egp)
 set_tests_properties(capi_test PROPERTIES FIXTURES_REQUIRED platform_inputs)
 
-# The CLI: egopose estimate on the test network and frame, and its errors.
-set(EGP_EST $<TARGET_FILE:egopose> estimate ${EGP_PLATFORM_INPUTS}/pose_test_graph.egp
+# The CLI: egopose estimate on the test network and frame, and its errors. The command names the
+# target, not $<TARGET_FILE:...>: only then does a cross build run it under the emulator.
+set(EGP_EST egopose estimate ${EGP_PLATFORM_INPUTS}/pose_test_graph.egp
     --frame ${EGP_PLATFORM_INPUTS}/frame_896x504.nv12 --format nv12 --height 504)
 add_test(NAME cli_estimate_json COMMAND ${EGP_EST} --width 896 --json
          --camera ${EGP_PLATFORM_INPUTS}/camera_params_hololens2.txt)
@@ -55,7 +56,7 @@ add_test(NAME cli_estimate_camera_nan COMMAND ${EGP_EST} --width 896
          --camera ${EGP_PLATFORM_INPUTS}/camera_params_nan.txt)
 set_tests_properties(cli_estimate_camera_nan PROPERTIES FIXTURES_REQUIRED platform_inputs
   PASS_REGULAR_EXPRESSION "fy is not finite")
-add_test(NAME cli_estimate_bad_model COMMAND $<TARGET_FILE:egopose> estimate
+add_test(NAME cli_estimate_bad_model COMMAND egopose estimate
          ${EGP_PLATFORM_INPUTS}/pose_test_graph_short_head.egp --frame ${EGP_PLATFORM_INPUTS}/frame_896x504.nv12
          --format nv12 --width 896 --height 504)
 set_tests_properties(cli_estimate_bad_model PROPERTIES FIXTURES_REQUIRED platform_inputs

@@ -1,0 +1,95 @@
+#!/usr/bin/env bash
+# Instructions per inference on ARM64, counted under qemu-aarch64 by our TCG plugin
+# (insn_count_plugin.c), for our runtime and for ONNX Runtime's arm64 library (from the
+# onnxruntime-node npm package) on the same network at 1 thread, and their ratio.
+#
+#   bash bench/qemu/insn_bench.sh [--model NAME] [--runs R1,R2] [--cpu CPU]
+#
+# NAME is an export in build/models (default egopose_op13_256: opset 13 at 256, whose pads ORT
+# keeps dynamic, so its Pad+MaxPool fusion bug does not apply). Each program runs the network
+# R+1 times in one process at R1 and at R2 (default 1,3); (insns(R2) - insns(R1)) / (R2 - R1)
+# cancels start-up, loading and weight packing. CPU (default cortex-a76) is the emulated core:
+# the closest qemu 7.2 model to HoloLens 2's Cortex-A75 (ARMv8.2-A, fp16 arithmetic,
+# dot-product, no SVE). qemu's default `max` adds SVE, which ONNX Runtime's MLAS uses and the
+# A75 lacks, so it flatters ONNX Runtime.
+#
+# Needs: tools/build.sh release and arm64 (our arm64 egopose; the host one converts the model),
+# tools/setup_arm64.sh, and `cd bench/peers && ONNXRUNTIME_NODE_INSTALL=skip npm ci`.
+# Writes build/qemu/ (plugin, ort_run, the .egp, logs, insn_bench.json).
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+model=egopose_op13_256 runs=1,3 cpu=cortex-a76
+while (($#)); do
+  case "$1" in
+    --model) model=$2; shift 2 ;;
+    --runs) runs=$2; shift 2 ;;
+    --cpu) cpu=$2; shift 2 ;;
+    *) echo "usage: bench/qemu/insn_bench.sh [--model NAME] [--runs R1,R2] [--cpu CPU]" >&2; exit 2 ;;
+  esac
+done
+r1=${runs%,*} r2=${runs#*,}
+if ! [[ $r1 =~ ^[0-9]+$ && $r2 =~ ^[0-9]+$ ]] || ((r2 <= r1)); then
+  echo "insn_bench: --runs wants R1,R2 with R2 > R1" >&2
+  exit 2
+fi
+
+out=build/qemu
+onnx=build/models/$model.onnx
+ours=build/arm64/egopose
+host=build/release/egopose
+ort_lib=$(ls bench/peers/node_modules/onnxruntime-node/bin/napi-v*/linux/arm64/libonnxruntime.so.1 2>/dev/null | head -1)
+missing() { echo "insn_bench: $1 is missing; $2" >&2; exit 1; }
+[ -f "$onnx" ] || missing "$onnx" "run /usr/bin/python3 tools/export_test_models.py"
+[ -x "$ours" ] || missing "$ours" "run tools/setup_arm64.sh and tools/build.sh arm64"
+[ -x "$host" ] || missing "$host" "run tools/build.sh release (it converts the model)"
+[ -n "$ort_lib" ] || missing "ONNX Runtime's arm64 library" "run: cd bench/peers && ONNXRUNTIME_NODE_INSTALL=skip npm ci"
+command -v qemu-aarch64 >/dev/null || missing qemu-aarch64 "run tools/setup_arm64.sh"
+mkdir -p "$out"
+
+# The plugin runs inside the host's qemu: a host shared object.
+plugin=$out/insn_count_plugin.so
+if [ ! -f "$plugin" ] || [ bench/qemu/insn_count_plugin.c -nt "$plugin" ]; then
+  gcc -O2 -Wall -Wextra -Werror -shared -fPIC -fvisibility=hidden bench/qemu/insn_count_plugin.c -o "$plugin"
+fi
+ort_run=$out/ort_run
+if [ ! -f "$ort_run" ] || [ bench/qemu/ort_run.cc -nt "$ort_run" ]; then
+  ort_dir=$(realpath "$(dirname "$ort_lib")")
+  aarch64-linux-gnu-g++ -O2 -std=c++17 -Wall -Wextra -Werror bench/qemu/ort_run.cc -o "$ort_run" \
+    -L"$ort_dir" -l:libonnxruntime.so.1 -Wl,-rpath,"$ort_dir"
+fi
+egp=$out/$model.egp
+if [ ! -f "$egp" ] || [ "$onnx" -nt "$egp" ] || [ "$host" -nt "$egp" ]; then
+  "$host" convert "$onnx" -o "$egp" >/dev/null
+fi
+
+# count NAME R CMD...: guest instructions of one run, from the plugin's out= file.
+count() {
+  local name=$1 r=$2
+  shift 2
+  QEMU_CPU=$cpu qemu-aarch64 -plugin "$plugin,out=$out/$name.$r.insns" "$@" >"$out/$name.$r.log" 2>&1 ||
+    { cat "$out/$name.$r.log" >&2; echo "insn_bench: $name --runs $r failed" >&2; return 1; }
+}
+echo "insn_bench: $model on qemu-aarch64 -cpu $cpu, runs $r1 and $r2 (4 emulated processes, 2 at a time)"
+start=$SECONDS
+pids=()
+for r in "$r1" "$r2"; do
+  count ours "$r" "$ours" bench "$egp" --threads 1 --runs "$r" & pids+=($!)
+  count ort "$r" "$ort_run" "$onnx" "$r" & pids+=($!)
+  for p in "${pids[@]}"; do wait "$p"; done
+  pids=()
+done
+insns() { sed -n 's/^insns \([0-9]*\)$/\1/p' "$out/$1.$2.insns"; }
+per_run() { echo $((($(insns "$1" "$r2") - $(insns "$1" "$r1")) / (r2 - r1))); }
+ours_per=$(per_run ours) ort_per=$(per_run ort)
+ratio=$(awk -v a="$ours_per" -v b="$ort_per" 'BEGIN { printf "%.3f", a / b }')
+verdict=$(awk -v r="$ratio" 'BEGIN { print (r <= 0.6 ? "met" : "NOT met") }')
+
+printf '%-14s %16s %16s %18s\n' "runtime" "insns(R=$r1)" "insns(R=$r2)" "insns/inference"
+printf '%-14s %16s %16s %18s\n' "egopose" "$(insns ours "$r1")" "$(insns ours "$r2")" "$ours_per"
+printf '%-14s %16s %16s %18s\n' "onnxruntime" "$(insns ort "$r1")" "$(insns ort "$r2")" "$ort_per"
+echo "ratio egopose/onnxruntime: $ratio (target <= 0.6: $verdict; $(sed -n 's/^ort \([^:]*\):.*/ONNX Runtime \1/p' "$out/ort.$r2.log"), $((SECONDS - start)) s)"
+cat >"$out/insn_bench.json" <<EOF
+{"model": "$model", "cpu": "$cpu", "runs": [$r1, $r2], "threads": 1,
+ "egopose_insns": [$(insns ours "$r1"), $(insns ours "$r2")], "onnxruntime_insns": [$(insns ort "$r1"), $(insns ort "$r2")],
+ "egopose_per_inference": $ours_per, "onnxruntime_per_inference": $ort_per, "ratio": $ratio}
+EOF
