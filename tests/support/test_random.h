@@ -27,10 +27,16 @@ inline uint64_t test_seed() {
 // depend on the order they run in.
 inline std::mt19937_64 make_rng(uint64_t salt) { return std::mt19937_64(test_seed() ^ (salt * 0x9E3779B97F4A7C15ull)); }
 
+// Uniform in [lo, hi) from 24 random bits. Not std::uniform_real_distribution: with clang on
+// arm64 that does software long-double maths, which made the emulated (qemu) tests 2-3x slower.
+inline float random_float(std::mt19937_64& rng, float lo, float hi) {
+  const float unit = static_cast<float>(rng() >> 40) * (1.0f / 16777216.0f);
+  return lo + (hi - lo) * unit;
+}
+
 inline std::vector<float> random_floats(std::mt19937_64& rng, size_t n, float lo = -3.0f, float hi = 3.0f) {
-  std::uniform_real_distribution<float> dist(lo, hi);
   std::vector<float> v(n);
-  for (auto& x : v) x = dist(rng);
+  for (auto& x : v) x = random_float(rng, lo, hi);
   return v;
 }
 
