@@ -103,14 +103,11 @@ Status Session::run(const float* nhwc_input, size_t elements) {
 
 Status Session::run() {
   ++runs_;
-  if (!profile_) {
-    for (size_t i = 0; i < ops_.size(); ++i) EGP_RETURN_IF_ERROR(ops_[i]->run(op_pool_[i]));
-    return Status();
-  }
   for (size_t i = 0; i < ops_.size(); ++i) {
-    const auto start = std::chrono::steady_clock::now();
+    // One loop for both modes: reading the clock only when profiling costs a predictable branch.
+    const auto start = profile_ ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point();
     EGP_RETURN_IF_ERROR(ops_[i]->run(op_pool_[i]));
-    op_ms_[i] += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    if (profile_) op_ms_[i] += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   }
   return Status();
 }
