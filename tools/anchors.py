@@ -1,11 +1,12 @@
 #!/usr/bin/env python3
-"""Anchor and camera-parameter files for the HMD-EgoPose decoder (spec §6, §8).
+"""Anchor and camera-parameter files for the HMD-EgoPose decoder (docs/network.md, "Anchors").
 
-Anchors are the EfficientPose/RetinaNet ones: levels P3..P7 (strides 8..128), base size
-4 * stride, ratios (h/w) [1, 0.5, 2], scales 2^(0, 1/3, 2/3) stored as float32, anchor
-a = ratio_idx * 3 + scale_idx (keras-retinanet's generate_anchors tiles the scales and repeats
-the ratios; spec §6 states the transposed order, which disagrees with that code); math in float64, result cast to float32; order P3..P7,
-then row, column, anchor. Files are one line of numpy savetxt '%.18e' values, row-major.
+Anchors are the EfficientPose ones: levels P3..P7 (strides 8..128), base size 4 * stride,
+ratios (h/w) [1, 0.5, 2], scales 2^(0, 1/3, 2/3) stored as float32, and the nine anchors of a
+cell ordered scale first: a = scale_idx * 3 + ratio_idx (EfficientPose repeats the scales and
+tiles the ratios; keras-retinanet does the opposite, which is not what the network was trained
+with). Math in float64, result cast to float32; order P3..P7, then row, column, anchor. Files
+are one line of numpy savetxt '%.18e' values, row-major.
 
   /usr/bin/python3 tools/anchors.py --size 256 --size 512 --camera-params --out-dir DIR
 """
@@ -30,7 +31,7 @@ SIZE_MULTIPLE = 2 ** LEVELS[-1]  # P7 stride
 SIZE_BASE_FACTOR = 4  # base anchor size = 4 * stride
 TEXT_FORMAT = "%.18e"
 
-# [fx, fy, px, py, tz_scale, image_scale] (spec §8).
+# [fx, fy, px, py, tz_scale, image_scale] (docs/network.md, "Camera").
 CAMERA_FILES = {
     "camera_params.txt": (480.0, 480.0, 128.0, 128.0, 1000.0, 1.0),  # dataset, 256x256
     "camera_params_hololens2.txt": (687.7084133264314, 688.8967461985196,
@@ -52,11 +53,11 @@ def level_offsets(size):
 
 
 def _base_boxes(base_size):
-    """(9, 4) float64 boxes centred on 0, anchor a = ratio_idx * 3 + scale_idx."""
+    """(9, 4) float64 boxes centred on 0, anchor a = scale_idx * 3 + ratio_idx."""
     boxes = np.zeros((ANCHORS_PER_LOCATION, 4))
     for a in range(ANCHORS_PER_LOCATION):
-        scale = np.float64(SCALES[a % len(SCALES)])
-        ratio = np.float64(RATIOS[a // len(SCALES)])
+        scale = np.float64(SCALES[a // len(RATIOS)])
+        ratio = np.float64(RATIOS[a % len(RATIOS)])
         side = base_size * scale
         # Width from the square's area, then height = width * ratio: the original's
         # order of operations, which keeps the float64 rounding identical.

@@ -40,8 +40,8 @@ Status make_anchors(int input_size, AnchorSet* out) {
     const double base = 4.0 * stride;
     double half_w[kAnchorsPerCell], half_h[kAnchorsPerCell];
     for (int k = 0; k < kAnchorsPerCell; ++k) {
-      const double side_len = base * scales[k % 3];
-      const double ratio = kRatios[k / 3];
+      const double side_len = base * scales[k / 3];
+      const double ratio = kRatios[k % 3];
       const double w = std::sqrt(side_len * side_len / ratio);
       half_w[k] = 0.5 * w;
       half_h[k] = 0.5 * (w * ratio);

@@ -1,14 +1,12 @@
-// The EfficientPose/RetinaNet anchors the network's heads are relative to (spec §6), generated
-// here instead of read from anchors_256.txt.
+// The EfficientPose anchors the network's heads are relative to (docs/network.md, "Anchors"),
+// generated here instead of read from anchors_256.txt.
 //
 // Levels P3..P7 (strides 8..128), feature map side (S + 2^L - 1) / 2^L, base size 4·stride,
 // ratios (h/w) {1, 0.5, 2}, scales {2^0, 2^(1/3), 2^(2/3)} rounded to float32. Order: level,
-// then row, then column, then the 9 anchors of the cell. Within a cell the anchor index is
-//   a = ratio_index·3 + scale_index
-// which is what the upstream generate_anchors() (np.tile(scales,(2,len(ratios))).T with
-// np.repeat(ratios,len(scales))) produces: row a takes scales[a % 3] and ratios[a / 3].
-// (Spec §6 writes a = scale_idx·3 + ratio_idx; that is the transposed order.) Width and
-// height: w = sqrt(base²·scale² / ratio), h = w·ratio, centred on ((col+0.5)·stride,
+// then row, then column, then the 9 anchors of the cell, scale first:
+//   a = scale_index·3 + ratio_index
+// (EfficientPose repeats the scales and tiles the ratios; the network was trained on that order).
+// Width and height: w = sqrt(base²·scale² / ratio), h = w·ratio, centred on ((col+0.5)·stride,
 // (row+0.5)·stride); computed in double and stored as float32.
 // Translation anchors are (cx, cy, stride), shared by the 9 anchors of a cell.
 #pragma once

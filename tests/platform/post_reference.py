@@ -32,14 +32,14 @@ TRAIN_SIZE = 256.0
 
 
 def level_anchors(base_size):
-    """The 9 anchors of one cell, centred on 0: upstream generate_anchors order."""
+    """The 9 anchors of one cell, centred on 0, scale first: a = scale_idx * 3 + ratio_idx."""
     ratios = np.array([1.0, 0.5, 2.0], dtype=np.float32)
     scales = np.array([2 ** 0, 2 ** (1.0 / 3.0), 2 ** (2.0 / 3.0)], dtype=np.float32)
     anchors = np.zeros((len(ratios) * len(scales), 4))
-    anchors[:, 2:] = base_size * np.tile(scales, (2, len(ratios))).T
+    anchors[:, 2:] = base_size * np.tile(np.repeat(scales, len(ratios)), (2, 1)).T
     areas = anchors[:, 2] * anchors[:, 3]
-    anchors[:, 2] = np.sqrt(areas / np.repeat(ratios, len(scales)))
-    anchors[:, 3] = anchors[:, 2] * np.repeat(ratios, len(scales))
+    anchors[:, 2] = np.sqrt(areas / np.tile(ratios, len(scales)))
+    anchors[:, 3] = anchors[:, 2] * np.tile(ratios, len(scales))
     anchors[:, 0::2] -= np.tile(anchors[:, 2] * 0.5, (2, 1)).T
     anchors[:, 1::2] -= np.tile(anchors[:, 3] * 0.5, (2, 1)).T
     return anchors

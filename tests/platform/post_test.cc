@@ -191,24 +191,35 @@ Raw synthetic_raw(std::mt19937_64& rng, int input_size, int clusters) {
   return r;
 }
 
-TEST_CASE("post: anchors (counts, offsets, the first anchors)") {
+TEST_CASE("post: anchors (counts, offsets, the first 18 by hand)") {
   AnchorSet a;
   REQUIRE(make_anchors(256, &a).ok());
   CHECK(a.count == 12276);
   CHECK(anchor_count(512) == 49104);
   const size_t offsets[5] = {0, 9216, 11520, 12096, 12240};
   for (int l = 0; l < 5; ++l) CHECK(a.level_offset[l] == offsets[l]);
-  CHECK(a.boxes[0] == -12.0f);
-  CHECK(a.boxes[1] == -12.0f);
-  CHECK(a.boxes[2] == 20.0f);
-  CHECK(a.boxes[3] == 20.0f);
   CHECK(a.translation[0] == 4.0f);
   CHECK(a.translation[1] == 4.0f);
   CHECK(a.translation[2] == 8.0f);
-  // Upstream order: anchor 1 is the square at scale 2^(1/3), anchor 3 the first 0.5 ratio box.
-  CHECK(a.boxes[4 + 2] - a.boxes[4 + 0] == doctest::Approx(32 * std::pow(2.0, 1.0 / 3.0)).epsilon(1e-6));
-  CHECK(a.boxes[12 + 2] - a.boxes[12 + 0] == doctest::Approx(32 * std::sqrt(2.0)).epsilon(1e-6));
-  CHECK(a.boxes[12 + 3] - a.boxes[12 + 1] == doctest::Approx(32 / std::sqrt(2.0)).epsilon(1e-6));
+  // The first two P3 cells (centres (4,4) and (12,4)), written by hand from the formula, scale
+  // first: half sizes 16·s for ratio 1, (16·s·√2, 16·s/√2) for ratio 0.5, swapped for ratio 2,
+  // with s = 1, 1.2599211, 1.5874011.
+  const float half[9][2] = {{16.0f, 16.0f},         {22.627417f, 11.313708f}, {11.313708f, 22.627417f},
+                            {20.158737f, 20.158737f}, {28.508759f, 14.254380f}, {14.254380f, 28.508759f},
+                            {25.398417f, 25.398417f}, {35.918785f, 17.959393f}, {17.959393f, 35.918785f}};
+  for (int cell = 0; cell < 2; ++cell) {
+    const float cx = cell == 0 ? 4.0f : 12.0f;
+    for (int k = 0; k < 9; ++k) {
+      const float* b = &a.boxes[(cell * 9 + k) * 4];
+      INFO("anchor " << cell * 9 + k);
+      CHECK(b[0] == doctest::Approx(cx - half[k][0]).epsilon(1e-6));
+      CHECK(b[1] == doctest::Approx(4.0f - half[k][1]).epsilon(1e-6));
+      CHECK(b[2] == doctest::Approx(cx + half[k][0]).epsilon(1e-6));
+      CHECK(b[3] == doctest::Approx(4.0f + half[k][1]).epsilon(1e-6));
+    }
+  }
+  CHECK(a.boxes[0] == -12.0f);
+  CHECK(a.boxes[3] == 20.0f);
   // A P6 cell (the C# log's anchor 12186) shares its centre across its 9 anchors.
   const float* t = &a.translation[12186 * 3];
   CHECK(t[2] == 64.0f);

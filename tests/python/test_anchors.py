@@ -1,4 +1,4 @@
-"""Anchors and camera files (spec §6, §8), checked against independent arithmetic."""
+"""Anchors and camera files (docs/network.md), checked against independent arithmetic."""
 import math
 import sys
 import tempfile
@@ -13,7 +13,7 @@ import numpy as np  # noqa: E402
 
 
 def expected_anchor(size_level, row, col, scale_idx, ratio_idx):
-    """Direct formula of spec §6: w = base*scale/sqrt(ratio), h = base*scale*sqrt(ratio)."""
+    """Direct formula: w = base*scale/sqrt(ratio), h = base*scale*sqrt(ratio)."""
     stride = 2 ** size_level
     base = 4 * stride
     scale = float(np.float32(2 ** (scale_idx / 3)))
@@ -42,6 +42,17 @@ class AnchorTest(unittest.TestCase):
         np.testing.assert_array_equal(self.boxes[0], [-12, -12, 20, 20])
         np.testing.assert_array_equal(self.points[0], [4, 4, 8])
 
+    def test_first_two_cells_written_by_hand(self):
+        # Level P3 (stride 8, base 32), cells (row 0, col 0) and (0, 1): centres (4, 4) and (12, 4).
+        # Half sizes by hand: ratio 1 -> 16 s; ratio 0.5 -> (16 s sqrt 2, 16 s / sqrt 2); ratio 2
+        # swaps them; s = 1, 2^(1/3) = 1.2599211, 2^(2/3) = 1.5874011. Scale first, then ratio.
+        half = [(16.0, 16.0), (22.627417, 11.313708), (11.313708, 22.627417),
+                (20.158737, 20.158737), (28.508759, 14.254380), (14.254380, 28.508759),
+                (25.398417, 25.398417), (35.918785, 17.959393), (17.959393, 35.918785)]
+        expected = [[cx - hw, 4 - hh, cx + hw, 4 + hh] for cx in (4.0, 12.0) for hw, hh in half]
+        np.testing.assert_allclose(self.boxes[:18], np.array(expected), rtol=0, atol=2e-5)
+        np.testing.assert_array_equal(self.boxes[4], np.float32([-24.50876, -10.25438, 32.50876, 18.25438]))
+
     def test_level_offsets(self):
         self.assertEqual(anchors.level_offsets(256), [0, 9216, 11520, 12096, 12240])
         self.assertEqual(anchors.feature_map_sizes(256), [32, 16, 8, 4, 2])
@@ -58,7 +69,7 @@ class AnchorTest(unittest.TestCase):
             (5, 7, 2, 1, 0), (6, 1, 3, 0, 2), (7, 1, 1, 2, 2)]
         for level, row, col, scale_idx, ratio_idx in cases:
             side = sides[level - 3]
-            a = ratio_idx * 3 + scale_idx  # keras-retinanet order: scales tiled, ratios repeated
+            a = scale_idx * 3 + ratio_idx  # EfficientPose order: scale first
             index = offsets[level - 3] + (row * side + col) * 9 + a
             with self.subTest(level=level, row=row, col=col, anchor=a):
                 np.testing.assert_allclose(self.boxes[index],
