@@ -1,0 +1,1 @@
+"""syndrill: a procedural cordless drill and gripping hand, rendered for training and testing."""

@@ -1,0 +1,65 @@
+"""The losses, EfficientPose-style: focal classification, smooth-L1 box, rotation through the
+transformed model points, translation as centre offset + depth, and hand joints.
+
+Each regression loss averages over the positive anchors of the batch; the classification loss
+sums over non-ignored anchors and divides by the number of positives, as in RetinaNet.
+"""
+import math
+
+import torch
+
+FOCAL_ALPHA, FOCAL_GAMMA = 0.25, 2.0
+BOX_BETA = 1.0 / 9.0          # smooth-L1 sigma 3, as keras-retinanet / EfficientPose
+ROTATION_MM_PER_UNIT = 50.0   # mean point distance of 50 mm -> loss 1
+DEPTH_UNIT_M = 0.05           # tz error of 5 cm -> 1 unit of smooth-L1
+HAND_UNIT_M = 0.05
+WEIGHTS = {"class": 1.0, "box": 1.0, "rotation": 1.0, "translation": 1.0, "hand": 1.0}
+
+
+def rodrigues(vectors):
+    """(N, 3) axis-angle (radians) -> (N, 3, 3) rotation matrices, differentiable at 0."""
+    theta = vectors.norm(dim=1, keepdim=True).clamp_min(1e-8)
+    k = vectors / theta
+    zero = torch.zeros_like(k[:, 0])
+    K = torch.stack([zero, -k[:, 2], k[:, 1], k[:, 2], zero, -k[:, 0], -k[:, 1], k[:, 0], zero], dim=1).view(-1, 3, 3)
+    s, c = torch.sin(theta)[:, :, None], torch.cos(theta)[:, :, None]
+    eye = torch.eye(3, dtype=vectors.dtype).expand_as(K)
+    return eye + s * K + (1 - c) * (K @ K)
+
+
+def focal_loss(scores, state):
+    """scores (B, N) after sigmoid; state (B, N) 1/0/-1."""
+    p = scores.clamp(1e-6, 1 - 1e-6)
+    positive = (state == 1).float()
+    valid = (state >= 0).float()
+    pt = torch.where(positive > 0, p, 1 - p)
+    alpha = torch.where(positive > 0, torch.full_like(p, FOCAL_ALPHA), torch.full_like(p, 1 - FOCAL_ALPHA))
+    loss = -alpha * (1 - pt) ** FOCAL_GAMMA * torch.log(pt)
+    return (loss * valid).sum() / positive.sum().clamp_min(1.0)
+
+
+def smooth_l1(diff, beta):
+    a = diff.abs()
+    return torch.where(a < beta, 0.5 * a * a / beta, a - 0.5 * beta)
+
+
+def pose_losses(outputs, batch, points_mm):
+    """outputs: the network's (features, regression, classification, rotation, translation, hand);
+    batch: dict of tensors from the data loader (see train.py). Returns a dict of scalar losses."""
+    _, regression, classification, rotation, translation, hand = outputs
+    state = batch["state"]
+    pos_b, pos_a = torch.nonzero(state == 1, as_tuple=True)
+    losses = {"class": focal_loss(classification[..., 0], state)}
+    losses["box"] = smooth_l1(regression[pos_b, pos_a] - batch["box_targets"][pos_b, pos_a], BOX_BETA).sum(1).mean()
+    R_pred = rodrigues(math.pi * rotation[pos_b, pos_a])
+    R_true = batch["R"][pos_b]
+    diff = (R_pred - R_true) @ points_mm.T  # (P, 3, V)
+    losses["rotation"] = diff.norm(dim=1).mean() / ROTATION_MM_PER_UNIT
+    t_pred, t_true = translation[pos_b, pos_a], batch["translation_targets"][pos_b, pos_a]
+    xy = smooth_l1(t_pred[:, :2] - t_true[:, :2], BOX_BETA).sum(1)
+    z = smooth_l1((t_pred[:, 2] - t_true[:, 2]) / DEPTH_UNIT_M, BOX_BETA)
+    losses["translation"] = (xy + z).mean()
+    h_pred = hand[pos_b, pos_a].view(-1, 21, 3)
+    losses["hand"] = smooth_l1((h_pred - batch["hand"][pos_b]) / HAND_UNIT_M, BOX_BETA).sum(2).mean()
+    losses["total"] = sum(WEIGHTS[k] * losses[k] for k in WEIGHTS)
+    return losses

@@ -1,0 +1,169 @@
+#!/usr/bin/env python3
+"""Train HMD-EgoPose (tools/model) on the synthetic drill (tools/syndrill), on CPU.
+
+  /usr/bin/python3 tools/train.py --out-dir DIR [--size 128] [--batch 16] [--budget-minutes 90]
+                                  [--lr 5e-4] [--warmup 150] [--seed 1] [--resume]
+
+Weights start from tools/model's seeded initialisation (no pretrained weights exist here), with
+the RetinaNet prior on the classifier's bias (every anchor starts at score 0.01, so the focal
+loss does not begin with thousands of confident false positives) and the regression heads'
+last layers scaled down so the first poses are near the mean. Frames are rendered on the fly in
+one loader worker (training split, --seed). Adam; the learning rate warms up linearly over
+--warmup steps and then follows a cosine over the time budget down to lr/20, so a run stopped at
+its budget has annealed whatever its step rate was. DIR/last.pth (model, optimiser, step,
+elapsed time, loss history) is written every --checkpoint-minutes, on SIGTERM/SIGINT, when
+DIR/STOP appears, and at the end; --resume continues from it. DIR/train_log.jsonl holds the
+averaged losses every --log-every steps.
+"""
+import argparse
+import json
+import math
+import os
+import signal
+import sys
+import time
+from pathlib import Path
+
+if __package__ in (None, ""):
+    sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+
+import torch  # noqa: E402
+
+from tools.model.hmd_egopose import HmdEgoPose  # noqa: E402
+from tools.model.seeded_weights import apply_seeded_weights  # noqa: E402
+from tools.syndrill import drill_mesh, losses  # noqa: E402
+from tools.syndrill.training_data import SyntheticDrillFrames, worker_init  # noqa: E402
+
+PRIOR_PROBABILITY = 0.01
+HEAD_OUTPUT_GAIN = 0.1
+MEAN_DEPTH_M = 0.6
+LR_FLOOR = 0.05
+# Measured here: with ~12 runnable processes on 2 cores, a batch-16 step took 5-8 s on one torch
+# thread and 80 s on two (the OpenMP workers wait on each other while preempted). So the run uses
+# --threads only while the 1-minute load average says the cores are free.
+IDLE_LOAD = 3.0
+THREAD_CHECK_STEPS = 20
+
+
+def pick_threads(wanted):
+    return wanted if os.getloadavg()[0] < IDLE_LOAD else 1
+
+
+def parse_args(argv):
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    p.add_argument("--out-dir", type=Path, required=True)
+    p.add_argument("--size", type=int, default=128)
+    p.add_argument("--batch", type=int, default=16)
+    p.add_argument("--lr", type=float, default=5e-4)
+    p.add_argument("--warmup", type=int, default=150)
+    p.add_argument("--budget-minutes", type=float, default=90.0)
+    p.add_argument("--max-steps", type=int, default=10 ** 9)
+    p.add_argument("--seed", type=int, default=1, help="training-split data seed")
+    p.add_argument("--init-seed", type=int, default=0, help="tools/model seeded initialisation")
+    p.add_argument("--checkpoint-minutes", type=float, default=4.0)
+    p.add_argument("--log-every", type=int, default=10)
+    p.add_argument("--threads", type=int, default=2, help="torch threads when the machine is otherwise idle")
+    p.add_argument("--workers", type=int, default=1)
+    p.add_argument("--resume", action="store_true")
+    return p.parse_args(argv)
+
+
+@torch.no_grad()
+def initial_model(size, init_seed):
+    model = HmdEgoPose()
+    apply_seeded_weights(model, init_seed, size)
+    last_layers = [model.regressor.header, model.rotation_net.initial_rotation,
+                   model.translation_net.initial_translation_xy, model.translation_net.initial_translation_z,
+                   model.hand_net.initial_hand_coords]
+    for block in last_layers:
+        block.pointwise_conv.conv.weight.mul_(HEAD_OUTPUT_GAIN)
+        block.pointwise_conv.conv.bias.zero_()
+    model.translation_net.initial_translation_z.pointwise_conv.conv.bias.fill_(MEAN_DEPTH_M)
+    hand_bias = model.hand_net.initial_hand_coords.pointwise_conv.conv.bias.view(-1, 3)
+    hand_bias[:, 2] = MEAN_DEPTH_M
+    model.classifier.header.pointwise_conv.conv.bias.fill_(-math.log((1 - PRIOR_PROBABILITY) / PRIOR_PROBABILITY))
+    return model
+
+
+def learning_rate(args, step, elapsed_s):
+    warm = min(1.0, (step + 1) / max(1, args.warmup))
+    progress = min(1.0, elapsed_s / (60.0 * args.budget_minutes))
+    return args.lr * warm * (LR_FLOOR + (1 - LR_FLOOR) * 0.5 * (1 + math.cos(math.pi * progress)))
+
+
+def save(path, model, optimizer, state):
+    tmp = path.with_suffix(".tmp")
+    torch.save({"model": model.state_dict(), "optimizer": optimizer.state_dict(), **state}, str(tmp))
+    os.replace(tmp, path)
+
+
+def main(argv=None):
+    args = parse_args(argv)
+    torch.set_num_threads(args.threads)
+    torch.manual_seed(args.seed)
+    args.out_dir.mkdir(parents=True, exist_ok=True)
+    checkpoint_path = args.out_dir / "last.pth"
+    model = initial_model(args.size, args.init_seed)
+    optimizer = torch.optim.Adam(model.parameters(), lr=args.lr)
+    state = {"step": 0, "elapsed_s": 0.0, "history": [], "args": {k: str(v) for k, v in vars(args).items()}}
+    if args.resume and checkpoint_path.exists():
+        saved = torch.load(str(checkpoint_path), map_location="cpu")
+        model.load_state_dict(saved["model"])
+        optimizer.load_state_dict(saved["optimizer"])
+        state.update({k: saved[k] for k in ("step", "elapsed_s", "history")})
+        print(f"resumed at step {state['step']} ({state['elapsed_s'] / 60:.1f} min trained)", flush=True)
+    model.train()
+    points = torch.tensor(drill_mesh.metric_points(), dtype=torch.float32)
+    data = SyntheticDrillFrames(args.seed, args.size)
+    sampler = range(state["step"] * args.batch, 10 ** 9)
+    loader = torch.utils.data.DataLoader(data, batch_size=args.batch, sampler=sampler, num_workers=args.workers,
+                                         worker_init_fn=worker_init, prefetch_factor=4 if args.workers else 2,
+                                         persistent_workers=args.workers > 0)
+    stop = {"signal": False}
+    for sig in (signal.SIGTERM, signal.SIGINT):
+        signal.signal(sig, lambda *_: stop.update(signal=True))
+    log = open(args.out_dir / "train_log.jsonl", "a")
+    sums, count = {}, 0
+    last_save = time.monotonic()
+    started = time.monotonic() - state["elapsed_s"]
+    window = time.monotonic()
+    for batch in loader:
+        if state["step"] % THREAD_CHECK_STEPS == 0:
+            torch.set_num_threads(pick_threads(args.threads))
+        elapsed = time.monotonic() - started
+        lr = learning_rate(args, state["step"], elapsed)
+        for group in optimizer.param_groups:
+            group["lr"] = lr
+        parts = losses.pose_losses(model(batch["image"]), batch, points)
+        optimizer.zero_grad()
+        parts["total"].backward()
+        torch.nn.utils.clip_grad_norm_(model.parameters(), 10.0)
+        optimizer.step()
+        state["step"] += 1
+        state["elapsed_s"] = time.monotonic() - started
+        for k, v in parts.items():
+            sums[k] = sums.get(k, 0.0) + float(v)
+        count += 1
+        if state["step"] % args.log_every == 0:
+            entry = {"step": state["step"], "minutes": round(state["elapsed_s"] / 60, 2), "lr": lr,
+                     "threads": torch.get_num_threads(),
+                     "s_per_step": round((time.monotonic() - window) / count, 3),
+                     **{k: round(v / count, 4) for k, v in sums.items()}}
+            state["history"].append(entry)
+            print(json.dumps(entry), flush=True)
+            log.write(json.dumps(entry) + "\n")
+            log.flush()
+            sums, count, window = {}, 0, time.monotonic()
+        done = (state["elapsed_s"] >= 60 * args.budget_minutes or state["step"] >= args.max_steps
+                or stop["signal"] or (args.out_dir / "STOP").exists())
+        if done or time.monotonic() - last_save >= 60 * args.checkpoint_minutes:
+            save(checkpoint_path, model, optimizer, state)
+            last_save = time.monotonic()
+            print(f"checkpoint: step {state['step']} -> {checkpoint_path}", flush=True)
+        if done:
+            break
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
