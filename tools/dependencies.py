@@ -1,7 +1,7 @@
 """Fail early, with the fix in the message, when a Debian Python package is missing."""
 import importlib
 
-DEBIAN_PACKAGES = {"torch": "python3-torch", "onnx": "python3-onnx", "numpy": "python3-numpy"}
+DEBIAN_PACKAGES = {"torch": "python3-torch", "onnx": "python3-onnx", "numpy": "python3-numpy", "cv2": "python3-opencv"}
 
 
 def require_modules(*names):

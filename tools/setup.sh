@@ -13,6 +13,7 @@ packages=(
   doctest-dev libbenchmark-dev                            # tests, benchmarks
   libonnx-dev libprotobuf-dev protobuf-compiler           # converter
   python3 python3-numpy python3-torch python3-onnx        # reference network and export
+  python3-opencv                                          # synthetic drill renderer (tools/syndrill)
   clang lld libclang-rt-14-dev                            # sanitizer builds and the fuzzer
 )
 
@@ -39,8 +40,8 @@ if ((${#missing[@]})); then
 fi
 
 # The reference side needs Debian's interpreter, not whatever python3 is first on PATH.
-if ! /usr/bin/python3 -c "import torch, onnx, numpy" 2>/dev/null; then
-  echo "setup: /usr/bin/python3 cannot import torch/onnx/numpy; install python3-torch python3-onnx python3-numpy" >&2
+if ! /usr/bin/python3 -c "import torch, onnx, numpy, cv2" 2>/dev/null; then
+  echo "setup: /usr/bin/python3 cannot import torch/onnx/numpy/cv2; install python3-torch python3-onnx python3-numpy python3-opencv" >&2
   exit 1
 fi
 

@@ -17,9 +17,9 @@ def sequence_pose(f):
     """Pose at frame f: centre pixel (u, v), depth and angles, all smooth in time."""
     t = f / FPS
     camera = HOLOLENS2_PV
-    u = camera["width"] / 2 + 560.0 * np.sin(0.55 * t)  # past the edges: leaves and re-enters the view
+    u = camera["width"] / 2 + 560.0 * np.sin(2.1 * t)  # past the edges: leaves and re-enters the view (3 s period)
     v = camera["height"] / 2 + 120.0 * np.sin(1.1 * t + 0.5)
-    z = 0.6 + 0.12 * np.sin(0.7 * t + 1.0)
+    z = 0.6 + 0.12 * np.sin(1.4 * t + 1.0)
     R = scene.pose_rotation(0.8 * scene.YAW_DEG * np.sin(0.9 * t), 0.8 * scene.PITCH_DEG * np.sin(1.3 * t + 0.3),
                             0.8 * scene.ROLL_DEG * np.sin(0.6 * t + 1.2))
     T = np.array([(u - camera["cx"]) * z / camera["fx"], (v - camera["cy"]) * z / camera["fy"], z])
