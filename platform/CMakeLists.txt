@@ -38,6 +38,7 @@ if(CMAKE_SYSTEM_NAME STREQUAL "Linux" OR CMAKE_SYSTEM_NAME STREQUAL "Android")
 endif()
 
 add_executable(egopose cli/main.cc cli/cli_args.cc cli/run_command.cc cli/bench_command.cc cli/demo_command.cc
+               cli/demo_sequence.cc
                cli/estimate_command.cc)
 target_link_libraries(egopose PRIVATE egp_platform egp_runtime egp_engine)
 target_compile_definitions(egopose PRIVATE EGP_DEFAULT_MODEL_DIR="${EGP_MODELS_DIR}")

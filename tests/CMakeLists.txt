@@ -92,3 +92,13 @@ ls '${EGP_CONVERTED_DIR}' | grep -c egp")
   add_test(NAME cortex_a53/kernels COMMAND egp_kernel_tests "--test-case=isa:*,*every ISA*")
   set_tests_properties(cortex_a53/kernels PROPERTIES ENVIRONMENT "${EGP_A53_ENV}" LABELS cortex_a53)
 endif()
+
+# The shipped trained model (models/egopose_syndrill.egp) detects the drill through the CLI on
+# freshly rendered synthetic frames. Host builds only: it drives the host's Python renderer.
+if(EGP_PYTHON_TESTS AND NOT CMAKE_CROSSCOMPILING)
+  add_test(NAME syndrill_shipped_model
+           COMMAND ${EGP_PYTHON} tests/syndrill/check_shipped_model.py --egopose $<TARGET_FILE:egopose>
+                   --egp ${PROJECT_SOURCE_DIR}/models/egopose_syndrill.egp
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(syndrill_shipped_model PROPERTIES PASS_REGULAR_EXPRESSION "shipped model check: passed")
+endif()

@@ -1,5 +1,8 @@
-// egopose demo [--model-dir D] [--threads N] [--frames F] [--async]
+// egopose demo [--model-dir D] [--threads N] [--frames F] [--async] [--sequence DIR]
 //
+// With --sequence DIR: the rendered synthetic sequence with ground truth in DIR (tools/demo.sh
+// makes it), errors per frame and in the summary, tracking crop on and off (demo_sequence.h).
+// Without it:
 // The bundled default model (D/egopose_default.egp, made by tools/make_default_model.sh) on a
 // bundled sample sequence that is generated here, deterministically: 896x504 NV12 frames (the
 // HoloLens 2 PV camera mode) of a textured background with a moving, rotating, striped blob
@@ -13,11 +16,13 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <thread>
 #include <vector>
 
 #include "platform/cli/cli_args.h"
 #include "platform/cli/commands.h"
+#include "platform/cli/demo_sequence.h"
 #include "platform/engine/async_pose_engine.h"
 #include "platform/engine/pose_engine.h"
 
@@ -31,6 +36,7 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 constexpr int kWidth = 896, kHeight = 504;
+constexpr const char* kTrainedModel = "egopose_syndrill.egp";
 constexpr double kFps = 30.0;
 constexpr double kOriginalStreamedMs = 199.0;  // the paper's streamed round trip
 constexpr double kOriginalOnDeviceMs = 1100.0;  // the ~1.1 s on-device figure
@@ -186,16 +192,22 @@ int run_async(std::unique_ptr<PoseEngine> engine, int frames) {
 
 int demo_command(int argc, char** argv) {
   Args args;
-  Status st = Args::parse(argc, argv, {"model-dir", "frames", "threads"}, {"async"}, &args);
+  Status st = Args::parse(argc, argv, {"model-dir", "frames", "threads", "sequence"}, {"async"}, &args);
   int frames = 30, threads = 1;
   if (st.ok()) st = args.get_int("frames", 30, 1, 100000, &frames);
   if (st.ok()) st = args.get_int("threads", 1, 1, 64, &threads);
-  if (st.ok() && !args.positional().empty()) st = invalid_argument("usage: egopose demo [--model-dir D] [--threads N] [--frames F] [--async]");
+  if (st.ok() && !args.positional().empty())
+    st = invalid_argument("usage: egopose demo [--model-dir D] [--threads N] [--frames F] [--async] [--sequence DIR]");
   if (!st.ok()) return report_failure("demo", st.to_string().c_str());
-  const std::string model_path = args.get("model-dir", EGP_DEFAULT_MODEL_DIR) + "/egopose_default.egp";
+  // The trained model (models/egopose_syndrill.egp, copied by tools/make_default_model.sh) when
+  // present, else the seeded stand-in.
+  const std::string dir = args.get("model-dir", EGP_DEFAULT_MODEL_DIR);
+  const bool trained = static_cast<bool>(std::ifstream(dir + "/" + kTrainedModel));
+  const std::string model_path = dir + "/" + (trained ? kTrainedModel : "egopose_default.egp");
 
   EngineOptions options;
   options.threads = threads;
+  if (args.has("sequence")) return run_truth_sequence(model_path, args.get("sequence"), options, frames);
   std::unique_ptr<PoseEngine> engine;
   st = PoseEngine::create_from_file(model_path, options, &engine);
   if (!st.ok()) {
@@ -208,7 +220,7 @@ int demo_command(int argc, char** argv) {
               model_path.c_str(), engine->input_size(), engine->input_size(), engine->anchor_count(), threads, frames,
               kWidth, kHeight, args.has("async") ? ", async at 30 fps" : "");
   std::printf("camera: HoloLens 2 PV intrinsics; crop %d px (focal-matched), tracking on, consistent decoding\n", crop.size);
-  std::printf("(poses are meaningful only with trained weights; tools/make_default_model.sh bundles the seeded stand-in)\n");
+  if (!trained) std::printf("(seeded stand-in weights: the poses mean nothing; %s is the trained model)\n", kTrainedModel);
   return args.has("async") ? run_async(std::move(engine), frames) : run_sync(*engine, frames);
 }
 

@@ -20,7 +20,7 @@ void print_usage() {
       "  estimate MODEL.egp --frame FILE --format nv12|i420|bgra|bgr|rgb --width W --height H\n"
       "           [--stride S] [--camera FILE] [--original] [--crop N] [--json] [--threads N]\n"
       "                                               one camera frame -> drill pose + hand joints\n"
-      "  demo [--model-dir D] [--threads N] [--frames F] [--async]\n"
+      "  demo [--model-dir D] [--threads N] [--frames F] [--async] [--sequence DIR]\n"
       "                                               the bundled model on a generated camera sequence\n");
 }
 

@@ -52,7 +52,7 @@ def score_frame(prediction, label):
     R_pred, t_pred = rodrigues(prediction["rotation"]), np.asarray(prediction["translation"])
     iou = box_iou(prediction["box"], label["box"])
     return {
-        "detected": iou >= DETECTION_IOU,
+        "detected": bool(iou >= DETECTION_IOU),
         "iou": iou,
         "add_mm": add_mm(R_pred, t_pred, R_true, t_true),
         "rotation_deg": rotation_error_deg(R_pred, R_true),

@@ -1,0 +1,150 @@
+#include "platform/cli/demo_sequence.h"
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iterator>
+#include <sstream>
+#include <vector>
+
+#include "platform/cli/commands.h"
+
+namespace egp::cli {
+namespace {
+
+constexpr int kWidth = 896, kHeight = 504;  // the HoloLens 2 PV mode the sequence is rendered in
+constexpr double kFps = 30.0;
+constexpr double kPi = 3.14159265358979323846;
+
+struct TruthFrame {
+  std::string file;
+  Eigen::Matrix3d R;
+  Eigen::Vector3d t;
+  double hand[kHandValues];
+};
+
+Status read_truth(const std::string& dir, std::vector<TruthFrame>* out) {
+  const std::string path = dir + "/truth.txt";
+  std::ifstream in(path);
+  if (!in) return io_error("cannot open '" + path + "' (make it with tools/syndrill/make_dataset.py --split sequence --raw)");
+  std::string line;
+  int number = 0;
+  while (std::getline(in, line)) {
+    ++number;
+    if (line.empty()) continue;
+    std::istringstream s(line);
+    TruthFrame f;
+    s >> f.file;
+    for (int i = 0; i < 9; ++i) s >> f.R(i / 3, i % 3);
+    for (int i = 0; i < 3; ++i) s >> f.t(i);
+    for (double& v : f.hand) s >> v;
+    std::string extra;
+    if (s.fail() || (s >> extra))
+      return invalid_argument(path + " line " + std::to_string(number) + ": expected a file name and 75 numbers");
+    out->push_back(f);
+  }
+  if (out->empty()) return invalid_argument(path + " has no frames");
+  return Status();
+}
+
+Status read_frame(const std::string& path, std::vector<uint8_t>* pixels) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) return io_error("cannot open frame '" + path + "'");
+  pixels->assign(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
+  const size_t need = static_cast<size_t>(kWidth) * kHeight * 3;
+  if (pixels->size() != need)
+    return invalid_argument(path + " has " + std::to_string(pixels->size()) + " bytes; a 896x504 RGB frame has " +
+                            std::to_string(need));
+  return Status();
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+struct Errors {
+  double rotation_deg, translation_mm, hand_mm;
+};
+
+Errors pose_errors(const PoseResult& r, const TruthFrame& truth) {
+  const double c = std::clamp(((r.rotation_matrix * truth.R.transpose()).trace() - 1.0) / 2.0, -1.0, 1.0);
+  double hand = 0;
+  for (int j = 0; j < kHandJoints; ++j) {
+    double d2 = 0;
+    for (int k = 0; k < 3; ++k) d2 += std::pow(r.hand[3 * j + k] - truth.hand[3 * j + k], 2);
+    hand += std::sqrt(d2);
+  }
+  return {std::acos(c) * 180.0 / kPi, 1000.0 * (r.translation - truth.t).norm(), 1000.0 * hand / kHandJoints};
+}
+
+// True when the drill's origin projects inside the frame (the HoloLens 2 PV intrinsics).
+bool in_view(const TruthFrame& truth) {
+  const CameraIntrinsics c = hololens2_pv_camera();
+  const double u = c.fx * truth.t(0) / truth.t(2) + c.cx, v = c.fy * truth.t(1) / truth.t(2) + c.cy;
+  return truth.t(2) > 0 && u >= 0 && u < kWidth && v >= 0 && v < kHeight;
+}
+
+Status run_pass(const std::string& model_path, const std::string& dir, const std::vector<TruthFrame>& truth,
+                EngineOptions options, bool tracking) {
+  options.tracking.enabled = tracking;
+  std::unique_ptr<PoseEngine> engine;
+  EGP_RETURN_IF_ERROR(PoseEngine::create_from_file(model_path, options, &engine));
+  std::printf("-- tracking crop %s --\n", tracking ? "on" : "off (centre crop)");
+  std::vector<uint8_t> pixels;
+  std::vector<double> rot, trans, hand, total_ms;
+  int visible = 0, detected = 0;
+  for (size_t f = 0; f < truth.size(); ++f) {
+    EGP_RETURN_IF_ERROR(read_frame(dir + "/" + truth[f].file, &pixels));
+    Frame frame;
+    EGP_RETURN_IF_ERROR(make_frame(PixelFormat::kRgb8, kWidth, kHeight, 0, pixels.data(), pixels.size(), &frame));
+    frame.timestamp_ns = static_cast<int64_t>(std::llround(f / kFps * 1e9));
+    PoseResult r;
+    EGP_RETURN_IF_ERROR(engine->estimate(frame, &r));
+    const bool view = in_view(truth[f]);
+    visible += view;
+    total_ms.push_back(r.timing.pre_ms + r.timing.inference_ms + r.timing.post_ms);
+    if (!r.detected) {
+      std::printf("frame %3zu  %-8s  no detection                                       crop %d@(%3d,%3d)\n", f,
+                  view ? "in view" : "away", r.crop.size, r.crop.x, r.crop.y);
+      continue;
+    }
+    const Errors e = pose_errors(r, truth[f]);
+    std::printf("frame %3zu  %-8s  score %.3f  t [%6.3f %6.3f %6.3f] m  error: rot %5.1f deg  t %6.1f mm  hand %6.1f mm  "
+                "crop %d@(%3d,%3d)\n",
+                f, view ? "in view" : "away", r.score, r.translation[0], r.translation[1], r.translation[2],
+                e.rotation_deg, e.translation_mm, e.hand_mm, r.crop.size, r.crop.x, r.crop.y);
+    if (view) {
+      ++detected;
+      rot.push_back(e.rotation_deg);
+      trans.push_back(e.translation_mm);
+      hand.push_back(e.hand_mm);
+    }
+  }
+  std::printf("summary (tracking %s): %zu frames, drill in view in %d, detected in %d of those; median error over them: "
+              "rotation %.1f deg, translation %.1f mm, hand %.1f mm; median %.1f ms per frame\n",
+              tracking ? "on" : "off", truth.size(), visible, detected, median(rot), median(trans), median(hand),
+              median(total_ms));
+  return Status();
+}
+
+}  // namespace
+
+int run_truth_sequence(const std::string& model_path, const std::string& dir, const EngineOptions& options,
+                       int frames) {
+  std::vector<TruthFrame> truth;
+  Status st = read_truth(dir, &truth);
+  if (st.ok() && static_cast<int>(truth.size()) > frames) truth.resize(static_cast<size_t>(frames));
+  std::printf("egopose demo: %s on %zu rendered 896x504 frames with ground truth (%s), HoloLens 2 PV intrinsics, "
+              "consistent decoding\n", model_path.c_str(), truth.size(), dir.c_str());
+  if (st.ok()) st = run_pass(model_path, dir, truth, options, true);
+  if (st.ok()) st = run_pass(model_path, dir, truth, options, false);
+  if (!st.ok()) return report_failure("demo", st.to_string().c_str());
+  return 0;
+}
+
+}  // namespace egp::cli
