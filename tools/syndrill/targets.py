@@ -57,7 +57,7 @@ def frame_targets(anchor_set, box, centre_uv, depth):
     return state.astype(np.int8), boxes.astype(np.float32), translation.astype(np.float32)
 
 
-def normalise(image_rgb_uint8):
-    """(H, W, 3) uint8 RGB -> (3, H, W) float32 network input."""
-    x = (image_rgb_uint8.astype(np.float32) / 255.0 - MEAN) / STD
+def normalise(image_rgb):
+    """(H, W, 3) RGB in 0..255 (uint8 or float) -> (3, H, W) float32 network input."""
+    x = (image_rgb.astype(np.float32) / 255.0 - MEAN) / STD
     return np.ascontiguousarray(x.transpose(2, 0, 1))
