@@ -1,6 +1,8 @@
 #include "runtime/session.h"
 
+#include <cstdint>
 #include <cstdlib>
+#include <cstring>
 #include <map>
 
 #include "kernels/kernel_table.h"
@@ -12,6 +14,34 @@
 
 namespace egp {
 namespace {
+
+// True when every value is finite: an exponent of all ones is Inf or NaN. Integer bit tests,
+// so the loop vectorizes (a float compare chain would not, without -ffast-math).
+bool all_finite(const float* v, size_t n) {
+  uint32_t bad = 0;
+  for (size_t i = 0; i < n; ++i) {
+    uint32_t bits;
+    std::memcpy(&bits, &v[i], sizeof bits);
+    bad |= static_cast<uint32_t>((bits & 0x7f800000u) == 0x7f800000u);
+  }
+  return bad == 0;
+}
+
+// The error for a non-finite input: how many, and where the first one is (NHWC).
+Status non_finite_input(const TensorView& in) {
+  size_t first = in.elements, count = 0;
+  for (size_t i = 0; i < in.elements; ++i) {
+    if (!all_finite(&in.data[i], 1)) {
+      if (first == in.elements) first = i;
+      ++count;
+    }
+  }
+  const size_t c = static_cast<size_t>(in.shape[3]), w = static_cast<size_t>(in.shape[2]);
+  return invalid_argument("input holds " + std::to_string(count) + " non-finite value(s) (NaN or Inf) of " +
+                          std::to_string(in.elements) + "; the first is " + std::to_string(in.data[first]) +
+                          " at (y " + std::to_string(first / c / w) + ", x " + std::to_string(first / c % w) +
+                          ", channel " + std::to_string(first % c) + ")");
+}
 
 TensorView make_view(const fb::Tensor& t, float* data) {
   TensorView v;
@@ -102,6 +132,9 @@ Status Session::run(const float* nhwc_input, size_t elements) {
 }
 
 Status Session::run() {
+  // XNNPACK's clamps turn NaN into -inf or +inf (x86 max/min drop a NaN operand), so a
+  // non-finite input would come out as finite numbers: it is refused instead.
+  if (!all_finite(input_.data, input_.elements)) return non_finite_input(input_);
   ++runs_;
   for (size_t i = 0; i < ops_.size(); ++i) {
     // One loop for both modes: reading the clock only when profiling costs a predictable branch.

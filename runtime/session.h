@@ -52,7 +52,8 @@ class Session {
   const TensorView& input() const { return input_; }
   // Copies an NHWC input in and runs. `elements` must match input().elements.
   Status run(const float* nhwc_input, size_t elements);
-  // Runs on whatever input() holds.
+  // Runs on whatever input() holds. A NaN or Inf anywhere in the input is an error (kInvalidArgument,
+  // naming how many and where the first is): XNNPACK's clamps would turn it into finite numbers.
   Status run();
 
   size_t output_count() const { return outputs_.size(); }

@@ -8,10 +8,36 @@ target_link_libraries(egp_test_support PUBLIC egp_options egp_format egp_platfor
 # message naming the exporter when it is missing.
 set(EGP_TEST_ENV "EGP_MODELS_DIR=${EGP_MODELS_DIR}")
 
+# The real (seeded) network as .egp for the engine, async-engine and C API tests: the fixture
+# real_model converts the opset-9 export, with this build's converter or, in a cross build, with
+# the build machine's egopose (EGP_HOST_EGOPOSE). Without either the fixture fails, and so do
+# the tests that need it: they never skip.
+set(EGP_HOST_EGOPOSE "" CACHE FILEPATH "egopose built for the build machine; converts exports in cross builds")
+set(EGP_REAL_MODEL ${CMAKE_BINARY_DIR}/real_models/egopose_default.egp)
+set(real_model_source ${EGP_MODELS_DIR}/egopose_op9_256.onnx)
+if(EGP_BUILD_CONVERTER)
+  add_test(NAME real_model COMMAND egopose convert ${real_model_source} -o ${EGP_REAL_MODEL})
+elseif(EGP_HOST_EGOPOSE)
+  add_test(NAME real_model COMMAND ${EGP_HOST_EGOPOSE} convert ${real_model_source} -o ${EGP_REAL_MODEL})
+else()
+  add_test(NAME real_model COMMAND ${CMAKE_COMMAND} -E false)
+  message(WARNING "egopose: no converter and no EGP_HOST_EGOPOSE: the real-network tests will fail")
+endif()
+file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/real_models)
+set_tests_properties(real_model PROPERTIES FIXTURES_SETUP real_model)
+
+# egp_add_test_binary(NAME [NEEDS_REAL_MODEL] SOURCES...): one doctest binary, a ctest entry per case.
 function(egp_add_test_binary name)
-  add_executable(${name} ${ARGN})
+  cmake_parse_arguments(arg "NEEDS_REAL_MODEL" "" "" ${ARGN})
+  add_executable(${name} ${arg_UNPARSED_ARGUMENTS})
   target_link_libraries(${name} PRIVATE egp_test_support)
-  doctest_discover_tests(${name} PROPERTIES ENVIRONMENT "${EGP_TEST_ENV}")
+  set(fixture "")
+  if(arg_NEEDS_REAL_MODEL)
+    # A compile definition, not ENVIRONMENT: doctest_discover_tests flattens a list of variables.
+    target_compile_definitions(${name} PRIVATE EGP_REAL_MODEL="${EGP_REAL_MODEL}")
+    set(fixture FIXTURES_REQUIRED real_model)
+  endif()
+  doctest_discover_tests(${name} PROPERTIES ENVIRONMENT "${EGP_TEST_ENV}" ${fixture})
 endfunction()
 
 add_subdirectory(runtime)
@@ -30,6 +56,16 @@ if(EGP_PYTHON_TESTS AND NOT EGP_SANITIZE AND NOT CMAKE_CROSSCOMPILING)
   add_test(NAME python_unittests
            COMMAND ${EGP_PYTHON} -m unittest discover -s tests/python -t .
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+endif()
+
+# The library as an app developer gets it: a device-style install (no tests, benchmarks,
+# converter or OpenCV) consumed by a separate CMake project through find_package(egopose) and by
+# pkg-config. Release flavour only: it builds the library a second time.
+if(NOT EGP_SANITIZE AND NOT CMAKE_CROSSCOMPILING)
+  add_test(NAME consumer_package
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.sh ${PROJECT_SOURCE_DIR}
+                   ${CMAKE_BINARY_DIR}/consumer_package ${EGP_REAL_MODEL})
+  set_tests_properties(consumer_package PROPERTIES FIXTURES_REQUIRED real_model TIMEOUT 1800)
 endif()
 
 # The loader fuzzer: clang's libFuzzer in the sanitizer flavour, run for a bounded time from
@@ -55,7 +91,6 @@ endif()
 # fallback, and on a Cortex-A53 (ARMv8.0: no fp16 arithmetic, no dot-product), where run-time
 # detection must keep every instruction legal. qemu reads QEMU_CPU from the environment.
 if(CMAKE_CROSSCOMPILING AND NOT EGP_BUILD_CONVERTER)
-  set(EGP_HOST_EGOPOSE "" CACHE FILEPATH "egopose built for the build machine; converts the parity exports")
   set(EGP_EMULATED_PARITY "egopose_op13_256;egopose_op9_256" CACHE STRING
       "Exports the emulated network parity runs with NEON kernels (the first also scalar and on cortex-a53)")
   set(EGP_A53_ENV "QEMU_CPU=cortex-a53")

@@ -3,14 +3,32 @@
 # then build and run every test in three flavours — Release, AddressSanitizer +
 # UndefinedBehaviorSanitizer, and the ARM64 cross build under qemu-aarch64 (after Release, whose
 # egopose converts the models it runs; EGP_TEST_ARM64=0 leaves it out) — and print one closing
-# line "N passed, N failed".
+# line "N passed, N failed" counting ctest entries (a set-up, export or build failure counts as
+# one failure, so the line is there whatever broke). Beside each flavour's count it reports the
+# doctest cases those entries ran.
 set -uo pipefail
 cd "$(dirname "$0")/.."
 start=$SECONDS
-bash tools/setup.sh || exit 1
-/usr/bin/python3 tools/export_test_models.py --out-dir build/models || exit 1
+passed=0 failed=0 cases=0
 
-passed=0 failed=0
+finish() {
+  echo "test: total time $((SECONDS - start)) s; doctest cases run: $cases"
+  echo "$passed passed, $failed failed"
+  [ "$failed" -eq 0 ]
+  exit
+}
+
+if ! bash tools/setup.sh; then
+  echo "test: set-up failed (tools/setup.sh)"
+  failed=$((failed + 1))
+  finish
+fi
+if ! /usr/bin/python3 tools/export_test_models.py --out-dir build/models; then
+  echo "test: exporting the test models failed (tools/export_test_models.py)"
+  failed=$((failed + 1))
+  finish
+fi
+
 run_flavour() {
   local flavour=$1
   if ! bash tools/build.sh "$flavour"; then
@@ -18,10 +36,12 @@ run_flavour() {
     failed=$((failed + 1))
     return
   fi
-  local log="build/$flavour/ctest.log"
-  (cd "build/$flavour" && ctest --output-on-failure -j "${EGP_TEST_JOBS:-2}" --timeout 900) 2>&1 | tee "$log"
+  local log="build/$flavour/ctest.log" junit="build/$flavour/ctest-junit.xml"
+  # The JUnit file keeps every entry's output (not only the failures'): the doctest summaries.
+  (cd "build/$flavour" && ctest --output-on-failure -j "${EGP_TEST_JOBS:-2}" --timeout 900 \
+     --output-junit ctest-junit.xml --test-output-size-passed 1000000) 2>&1 | tee "$log"
   # ctest's summary: "100% tests passed, 0 tests failed out of 42"
-  local line total bad
+  local line total bad ran
   line=$(grep -E "tests passed, [0-9]+ tests failed out of [0-9]+" "$log" | tail -1)
   if [ -z "$line" ]; then
     echo "test: no ctest summary for $flavour"
@@ -30,9 +50,12 @@ run_flavour() {
   fi
   bad=$(sed -E 's/.* ([0-9]+) tests failed out of ([0-9]+).*/\1/' <<<"$line")
   total=$(sed -E 's/.* ([0-9]+) tests failed out of ([0-9]+).*/\2/' <<<"$line")
+  # "[doctest] test cases: 1 | 1 passed | 0 failed | 0 skipped", once per doctest entry.
+  ran=$(grep -oE '\[doctest\] test cases: +[0-9]+' "$junit" 2>/dev/null | awk '{s += $NF} END {print s + 0}')
   passed=$((passed + total - bad))
   failed=$((failed + bad))
-  echo "test: $flavour: $((total - bad)) passed, $bad failed ($((SECONDS - start)) s so far)"
+  cases=$((cases + ran))
+  echo "test: $flavour: $((total - bad)) passed, $bad failed ctest entries; $ran doctest cases ran ($((SECONDS - start)) s so far)"
 }
 
 run_flavour release
@@ -47,6 +70,4 @@ if [ "${EGP_TEST_ARM64:-1}" != 0 ]; then
   fi
   echo "test: arm64 took $((SECONDS - arm64_start)) s"
 fi
-echo "test: total time $((SECONDS - start)) s"
-echo "$passed passed, $failed failed"
-[ "$failed" -eq 0 ]
+finish

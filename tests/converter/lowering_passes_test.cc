@@ -102,7 +102,7 @@ TEST_CASE("lower_layer_ops: group == channels is depthwise, other groups stay a 
   CHECK(b.g.node(1).attr_int("groups", 1) == 2);
 }
 
-TEST_CASE("lower_elementwise_ops: the SE gate Mul puts the full tensor first; constant operands stay ONNX") {
+TEST_CASE("lower_elementwise_ops: the SE gate Mul puts the full tensor first, constant operands stay ONNX") {
   Builder b(13);
   const ValueId x = b.input({1, 4, 8, 8});
   Node& gap = b.node("GlobalAveragePool", {x}, "gap");

@@ -15,6 +15,7 @@
 #include "converter/emit/egp_writer.h"
 #include "converter/onnx/onnx_importer.h"
 #include "converter/passes/passes.h"
+#include "runtime/model.h"
 #include "tests/converter/converter_test_util.h"
 #include "tests/support/test_random.h"
 
@@ -147,9 +148,18 @@ TEST_CASE("reject: corrupted models never crash the converter") {
     std::vector<uint8_t> egp;
     convert::EmitStats stats;
     if (s.ok()) s = convert::build_egp_file(graph, "fuzz", &egp, &stats);
-    failures += !s.ok();
+    if (s.ok()) {
+      // A corrupted model that still converts must give a file the runtime accepts.
+      std::unique_ptr<Model> loaded;
+      const Status load = Model::load_buffer(egp.data(), egp.size(), &loaded);
+      CHECK_MESSAGE(load.ok(), "round " << round << ": converted, then the loader said: " << load.to_string());
+    } else {
+      CHECK_MESSAGE(!s.message().empty(), "round " << round << ": rejected without a message");
+      ++failures;
+    }
   }
   MESSAGE(failures << " of 300 corrupted models were rejected");
+  CHECK(failures > 0);  // byte flips in a protobuf break most of them
 }
 
 TEST_CASE("convert command: exit codes and messages") {

@@ -1,14 +1,17 @@
 # The pose pipeline on the device: pre-processing, post-processing, tracking, engines, C API, CLI.
-# The lead adds this folder from tests/CMakeLists.txt with add_subdirectory(platform).
 
 # Pre (against the OpenCV twin), post (against the NumPy reference), tracking, the sync engine.
-egp_add_test_binary(egp_platform_tests pre_test.cc post_test.cc tracking_test.cc engine_test.cc pose_test_graph.cc)
+egp_add_test_binary(egp_platform_tests NEEDS_REAL_MODEL pre_test.cc post_test.cc tracking_test.cc engine_test.cc pose_test_graph.cc)
 target_link_libraries(egp_platform_tests PRIVATE egp_pre_opencv_ref egp_engine)
 # post_test runs the independent NumPy decoder (post_reference.py) with Debian's interpreter.
 target_compile_definitions(egp_platform_tests PRIVATE EGP_PYTHON="${EGP_PYTHON}" EGP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
+# The CLI's pose pictures.
+egp_add_test_binary(egp_overlay_tests overlay_test.cc)
+target_link_libraries(egp_overlay_tests PRIVATE egp_overlay)
+
 # The async engine on its own: the binary to build and run with -DEGP_SANITIZE=thread.
-egp_add_test_binary(egp_async_engine_tests async_engine_test.cc pose_test_graph.cc)
+egp_add_test_binary(egp_async_engine_tests NEEDS_REAL_MODEL async_engine_test.cc pose_test_graph.cc)
 target_link_libraries(egp_async_engine_tests PRIVATE egp_engine)
 
 # No allocation per frame after warm-up; replaces the global operator new, so it is its own binary.
@@ -28,8 +31,8 @@ add_executable(egopose_capi_test capi_test.c)
 set_target_properties(egopose_capi_test PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF
                       LINKER_LANGUAGE CXX)
 target_link_libraries(egopose_capi_test PRIVATE egp_capi m)
-add_test(NAME capi_test COMMAND egopose_capi_test ${EGP_PLATFORM_INPUTS} ${EGP_MODELS_DIR}/egopose_default.egp)
-set_tests_properties(capi_test PROPERTIES FIXTURES_REQUIRED platform_inputs)
+add_test(NAME capi_test COMMAND egopose_capi_test ${EGP_PLATFORM_INPUTS} ${EGP_REAL_MODEL})
+set_tests_properties(capi_test PROPERTIES FIXTURES_REQUIRED "platform_inputs;real_model")
 
 # The CLI: egopose estimate on the test network and frame, and its errors. The command names the
 # target, not $<TARGET_FILE:...>: only then does a cross build run it under the emulator.

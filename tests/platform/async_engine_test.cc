@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
+#include <future>
 #include <thread>
 #include <vector>
 
@@ -51,7 +52,7 @@ std::vector<test::OwnedFrame> make_frames(int count, uint64_t salt) {
   return frames;
 }
 
-TEST_CASE("async: the newest frame wins; every frame is processed or counted as dropped") {
+TEST_CASE("async: the newest frame wins, every frame is processed or counted as dropped") {
   auto engine = make_async();
   auto frames = make_frames(4, 501);
   PoseResult r;
@@ -77,7 +78,7 @@ TEST_CASE("async: the newest frame wins; every frame is processed or counted as 
   CHECK(engine->last_error().ok());
 }
 
-TEST_CASE("async: results are tagged with their frame's id and timestamp; ids only increase") {
+TEST_CASE("async: results are tagged with their frame's id and timestamp, ids only increase") {
   auto engine = make_async();
   auto frames = make_frames(3, 502);
   uint64_t previous = 0;
@@ -172,7 +173,7 @@ TEST_CASE("async: two producers at once: one is refused (busy), nothing breaks")
   CHECK(engine->stats().submitted == static_cast<uint64_t>(ok.load()));
 }
 
-TEST_CASE("async: an invalid frame is refused at submit; destroying a busy engine joins cleanly") {
+TEST_CASE("async: an invalid frame is refused at submit, destroying a busy engine joins cleanly") {
   auto engine = make_async();
   auto frames = make_frames(1, 506);
   Frame bad = frames[0].frame;
@@ -180,17 +181,17 @@ TEST_CASE("async: an invalid frame is refused at submit; destroying a busy engin
   CHECK_FALSE(engine->submit(bad).ok());
   CHECK(engine->stats().submitted == 0);
   for (int i = 0; i < 5; ++i) REQUIRE(engine->submit(frames[0].frame).ok());
-  engine.reset();  // a frame may still be in progress
-  CHECK(engine == nullptr);
+  CHECK(engine->stats().submitted == 5);
+  // The destructor finishes the frame in progress and joins: it must return, not deadlock.
+  auto destroyed = std::async(std::launch::async, [&engine] { engine.reset(); });
+  CHECK_MESSAGE(destroyed.wait_for(std::chrono::seconds(60)) == std::future_status::ready,
+                "destroying a busy engine did not return within 60 s");
+  destroyed.wait();
 }
 
-TEST_CASE("async: submit does not wait for inference (real network, when converted)") {
-  const char* dir = std::getenv("EGP_MODELS_DIR");
-  const std::string path = std::string(dir ? dir : "build/models") + "/egopose_default.egp";
-  if (!std::filesystem::exists(path)) {
-    MESSAGE(path << " not found (tools/make_default_model.sh makes it); skipped");
-    return;
-  }
+TEST_CASE("async: submit does not wait for inference (real network)") {
+  const std::string path = EGP_REAL_MODEL;
+  REQUIRE_MESSAGE(std::filesystem::exists(path), path << " is missing: the ctest fixture real_model converts it");
   auto engine = make_async(path);
   auto frames = make_frames(2, 507);
   std::vector<double> submit_ms;

@@ -251,11 +251,12 @@ int main(int argc, char** argv) {
   test_engine(model, frame, 367); /* the focal-matched crop: S * 688.3 / (480 * S / 256) */
   if (argc > 2) {
     FILE* f = fopen(argv[2], "rb");
+    CHECK(f != NULL); /* the real_model ctest fixture converts it: missing is a failure */
     if (f) {
       fclose(f);
       test_engine(argv[2], frame, 367);
     } else {
-      printf("%s not found (tools/make_default_model.sh makes it): real-model estimate skipped\n", argv[2]);
+      fprintf(stderr, "%s is missing: the ctest fixture real_model converts it\n", argv[2]);
     }
   }
   printf("capi_test: %d checks, %d failed\n", g_checks, g_failures);

@@ -2,6 +2,7 @@
 // exported model when build/models has it), model checks, bad input.
 #include <doctest/doctest.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -91,7 +92,7 @@ TEST_CASE("engine: one frame through pre, session and post equals the stages run
   CHECK(r.detection_count == static_cast<int>(dets.size()));
 }
 
-TEST_CASE("engine: every pixel format runs; tracking moves the crop; the original decoding is selectable") {
+TEST_CASE("engine: every pixel format runs, tracking moves the crop, the original decoding is selectable") {
   test::PoseGraphOptions g;
   g.score_bias = 0.5f;
   auto engine = make_engine(g);
@@ -103,11 +104,23 @@ TEST_CASE("engine: every pixel format runs; tracking moves the crop; the origina
     CHECK_MESSAGE(st.ok(), pixel_format_name(fmt) << ": " << st.to_string());
     CHECK(r.crop.x >= 0);
     CHECK(r.crop.x + r.crop.size <= 640);
-    if (r.detected) {
-      // The next crop is centred (smoothed) towards this detection.
-      const CropRect next = engine->base_crop(640, 360);
-      CHECK(next.size > 0);
-    }
+  }
+  {
+    // Tracking: after a detection off the crop's centre, the next frame's crop moves towards it.
+    engine->reset();
+    test::OwnedFrame f = test::random_frame(rng, PixelFormat::kNv12, 640, 360, kNoPad);
+    PoseResult first, second;
+    REQUIRE(engine->estimate(f.frame, &first).ok());
+    REQUIRE(first.detected);
+    const CropRect centre = engine->base_crop(640, 360);
+    CHECK(first.crop.x == centre.x);
+    CHECK(first.crop.y == centre.y);
+    const double bx = 0.5 * (first.box[0] + first.box[2]), by = 0.5 * (first.box[1] + first.box[3]);
+    auto distance = [&](const CropRect& c) { return std::hypot(c.x + 0.5 * c.size - bx, c.y + 0.5 * c.size - by); };
+    REQUIRE(engine->estimate(f.frame, &second).ok());
+    INFO("box centre (" << bx << ", " << by << "), crops at x " << first.crop.x << " then " << second.crop.x);
+    REQUIRE(distance(first.crop) > 2.0);  // the detection is off-centre, so there is somewhere to move
+    CHECK(distance(second.crop) < distance(first.crop) - 1.0);
   }
   EngineOptions o = engine->options();
   o.post.mode = DecodeMode::kOriginal;
@@ -201,22 +214,16 @@ TEST_CASE("engine: models that post-processing cannot use are rejected with the 
   CHECK_FALSE(PoseEngine::create_from_buffer(file.data(), file.size(), bad, &e).ok());
 }
 
-// The exported seeded network, when tools/make_default_model.sh (or the demo) has made it.
+// The exported seeded network, converted by the real_model ctest fixture.
 std::string real_model_path() {
-  const char* dir = std::getenv("EGP_MODELS_DIR");
-  const std::string base = dir ? dir : "build/models";
-  for (const char* name : {"/egopose_default.egp", "/egopose_op9_256.egp"}) {
-    if (std::filesystem::exists(base + name)) return base + name;
-  }
-  return "";
+  const std::string path = EGP_REAL_MODEL;
+  REQUIRE_MESSAGE(std::filesystem::exists(path), path << " is missing: the ctest fixture real_model converts it "
+                                                         "from the opset-9 export (tools/export_test_models.py)");
+  return path;
 }
 
-TEST_CASE("engine: the real network (when converted): decoding its outputs on the reference input matches the reference") {
+TEST_CASE("engine: the real network, decoding its outputs on the reference input matches the reference") {
   const std::string path = real_model_path();
-  if (path.empty()) {
-    MESSAGE("no converted model in EGP_MODELS_DIR (tools/make_default_model.sh makes egopose_default.egp); skipped");
-    return;
-  }
   const char* dir = std::getenv("EGP_MODELS_DIR");
   const std::string models = dir ? dir : "build/models";
   std::map<std::string, NpyArray> ref;

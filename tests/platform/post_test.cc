@@ -333,7 +333,7 @@ TEST_CASE("post: NaN everywhere decodes to nothing, without crashing") {
   CHECK(dets.empty());
 }
 
-TEST_CASE("post: decode rejects a wrong anchor count and null heads; options are checked") {
+TEST_CASE("post: decode rejects a wrong anchor count and null heads, options are checked") {
   std::unique_ptr<PoseDecoder> decoder;
   REQUIRE(PoseDecoder::create(256, PostOptions(), &decoder).ok());
   Raw raw;
@@ -409,7 +409,7 @@ TEST_CASE("post: camera files (the original's form, errors naming what is wrong)
   CHECK_FALSE(check_camera(bad).ok());
 }
 
-TEST_CASE("post: decode parameters (focal-matched crop has depth scale 1; original mode is verbatim)") {
+TEST_CASE("post: decode parameters (focal-matched crop has depth scale 1, original mode is verbatim)") {
   const CameraIntrinsics cam = hololens2_pv_camera();
   const int side = focal_matched_crop(cam, 256);
   const DecodeParams d = make_decode_params(DecodeMode::kConsistent, cam, CameraParams(), 264, 68, side, 256);

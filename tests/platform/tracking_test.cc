@@ -45,7 +45,7 @@ bool step(CropTracker& t, Scene& s, std::mt19937_64& rng, bool* detected_out = n
   return detected;
 }
 
-TEST_CASE("tracking: the crop follows a drill that leaves the centre; the centre crop loses it") {
+TEST_CASE("tracking: the crop follows a drill that leaves the centre, the centre crop loses it") {
   for (int tracking = 0; tracking < 2; ++tracking) {
     auto rng = test::make_rng(301);
     TrackingOptions o;
@@ -94,7 +94,7 @@ TEST_CASE("tracking: falls back to the centre crop after lost_frames misses, not
   CHECK(t.misses() == 0);
 }
 
-TEST_CASE("tracking: smoothing moves part of the way; the margin keeps the box inside") {
+TEST_CASE("tracking: smoothing moves part of the way, the margin keeps the box inside") {
   TrackingOptions o;
   o.smoothing = 0.5f;
   o.margin = 0.0f;
@@ -141,7 +141,7 @@ TEST_CASE("tracking: adapt_size converges to the box side / (1 - 2 margin), with
   CHECK_FALSE(check_tracking_options(TrackingOptions{true, 0.0f}).ok());
 }
 
-TEST_CASE("one-euro: a still pose stops jittering; a moving one lags little; rotation is filtered too") {
+TEST_CASE("one-euro: a still pose stops jittering, a moving one lags little, rotation is filtered too") {
   auto rng = test::make_rng(302);
   std::normal_distribution<double> noise(0.0, 0.004);  // 4 mm
   std::normal_distribution<double> angle_noise(0.0, 0.02);  // ~1.1 degrees
@@ -186,7 +186,7 @@ TEST_CASE("one-euro: a still pose stops jittering; a moving one lags little; rot
   CHECK_MESSAGE(lag_adaptive < 0.3 * lag_fixed, "lag " << lag_adaptive << " m vs " << lag_fixed << " m with beta 0");
 }
 
-TEST_CASE("one-euro: the first sample, a gap or a non-increasing timestamp pass the pose through; disabled is a no-op") {
+TEST_CASE("one-euro: the first sample, a gap or a non-increasing timestamp pass the pose through, disabled is a no-op") {
   OneEuroOptions o;
   o.enabled = true;
   PoseFilter f(o);
@@ -216,7 +216,7 @@ TEST_CASE("one-euro: the first sample, a gap or a non-increasing timestamp pass 
   CHECK(one_euro_alpha(1.0, 1.0 / 30) == doctest::Approx(1.0 / (1.0 + 30.0 / (2 * 3.14159265358979))));
 }
 
-TEST_CASE("message: 24 bytes, 6 little-endian float32 (r rad, t m); zeros without a detection") {
+TEST_CASE("message: 24 bytes, 6 little-endian float32 (r rad, t m), zeros without a detection") {
   PoseResult r;
   r.detected = true;
   r.rotation = Eigen::Vector3d(0.5, -1.25, 3.0);

@@ -39,7 +39,9 @@ TEST_CASE("session options and inputs are checked with messages that say what is
   CHECK(s->run(nullptr, s->input().elements).code() == StatusCode::kInvalidArgument);
 }
 
-TEST_CASE("NaN and Inf in the input propagate without crashing, at 1 and 2 threads") {
+TEST_CASE("a NaN or Inf in the input is refused, naming where, finite inputs still run") {
+  const float kBad[] = {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity(),
+                        -std::numeric_limits<float>::infinity()};
   for (const auto& file : {test::conv_swish_pool_graph(), test::se_block_graph(), test::fusion_graph()}) {
     auto model = load(file);
     for (int threads : {1, 2}) {
@@ -48,16 +50,23 @@ TEST_CASE("NaN and Inf in the input propagate without crashing, at 1 and 2 threa
       std::unique_ptr<Session> s;
       REQUIRE(Session::create(*model, o, &s).ok());
       const TensorView& in = s->input();
-      for (size_t i = 0; i < in.elements; ++i) in.data[i] = 0.1f * static_cast<float>(i % 7);
-      in.data[0] = std::numeric_limits<float>::quiet_NaN();
-      in.data[in.elements - 1] = std::numeric_limits<float>::infinity();
-      REQUIRE(s->run().ok());
-      bool any_non_finite = false;
-      for (size_t o_i = 0; o_i < s->output_count(); ++o_i) {
-        const TensorView& out = s->output(o_i);
-        for (size_t i = 0; i < out.elements; ++i) any_non_finite = any_non_finite || !std::isfinite(out.data[i]);
+      const size_t c = static_cast<size_t>(in.shape[3]), w = static_cast<size_t>(in.shape[2]);
+      for (float bad : kBad) {
+        for (size_t i = 0; i < in.elements; ++i) in.data[i] = 0.1f * static_cast<float>(i % 7);
+        // Two bad values: the message counts both and names the first (pixel (1, 2), channel 1).
+        const size_t at = (1 * w + 2) * c + 1;
+        in.data[at] = bad;
+        in.data[in.elements - 1] = bad;
+        const Status st = s->run();
+        INFO("threads " << threads << ", value " << bad);
+        REQUIRE_FALSE(st.ok());
+        CHECK(st.code() == StatusCode::kInvalidArgument);
+        CHECK_MESSAGE(st.message().find("2 non-finite value(s)") != std::string::npos, st.message());
+        CHECK_MESSAGE(st.message().find("(y 1, x 2, channel 1)") != std::string::npos, st.message());
+        in.data[at] = 0.5f;
+        in.data[in.elements - 1] = 0.5f;
+        CHECK(s->run().ok());
       }
-      CHECK_MESSAGE(any_non_finite, "a NaN input vanished instead of propagating");
     }
   }
 }
