@@ -7,9 +7,14 @@ target_link_libraries(egp_platform PUBLIC egp_options egp_status)
 add_library(egp_pre STATIC pre/frame.cc pre/preprocess.cc)
 target_link_libraries(egp_pre PUBLIC egp_options egp_status)
 
-# Its reference twin from stock OpenCV calls: tests and the benchmark only, never the device.
-add_library(egp_pre_opencv_ref STATIC pre/preprocess_ref_opencv.cc)
-target_link_libraries(egp_pre_opencv_ref PUBLIC egp_pre egp::opencv_imgproc)
+# Its reference twin from stock OpenCV calls, and the CLI's pose pictures: workstation only,
+# never the device library.
+if(TARGET egp::opencv_imgproc)
+  add_library(egp_pre_opencv_ref STATIC pre/preprocess_ref_opencv.cc)
+  target_link_libraries(egp_pre_opencv_ref PUBLIC egp_pre egp::opencv_imgproc)
+  add_library(egp_overlay STATIC overlay/pose_overlay.cc)
+  target_link_libraries(egp_overlay PUBLIC egp_engine egp::opencv_imgcodecs)
+endif()
 
 # Anchors, camera/decoding parameters, box/pose/hand decoding and NMS.
 add_library(egp_post STATIC post/anchors.cc post/camera.cc post/decoder.cc)
@@ -47,3 +52,5 @@ if(EGP_BUILD_CONVERTER)
 endif()
 # The CLI lands at <build dir>/egopose.
 set_target_properties(egopose PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+
+include(package/package.cmake)

@@ -1,6 +1,6 @@
 # Finds the Debian 12 packages the build uses and wraps each in an imported target.
-# XNNPACK, pthreadpool and cpuinfo ship no usable CMake config (cpuinfo's is broken, see
-# ../shared/reference/env-notes.md), and OpenCV's config lives only in the huge libopencv-dev,
+# XNNPACK, pthreadpool and cpuinfo ship no usable CMake config (Debian's cpuinfo config points at
+# a libclog.a path that does not exist and aborts configure even with QUIET), and OpenCV's config lives only in the huge libopencv-dev,
 # so those are found by path. A cross build adds its arm64 prefix through CMAKE_FIND_ROOT_PATH.
 
 function(egp_find_library target header lib_name)
@@ -22,9 +22,19 @@ egp_find_library(xnnpack xnnpack.h XNNPACK)
 # xnnpack.h includes pthreadpool.h; libXNNPACK needs both at link time.
 set_property(TARGET egp::xnnpack APPEND PROPERTY INTERFACE_LINK_LIBRARIES egp::pthreadpool egp::cpuinfo)
 
-egp_find_library(opencv_core opencv2/core.hpp opencv_core opencv4)
-egp_find_library(opencv_imgproc opencv2/imgproc.hpp opencv_imgproc opencv4)
-set_property(TARGET egp::opencv_imgproc APPEND PROPERTY INTERFACE_LINK_LIBRARIES egp::opencv_core)
+# OpenCV is for the tests and benchmarks (the pre-processing's reference twin) and the
+# workstation CLI's pictures (overlays, PNG/JPEG frames): the device library never needs it.
+# CMAKE_DISABLE_FIND_PACKAGE_OpenCV=ON keeps it out on purpose.
+if((EGP_BUILD_TESTS OR EGP_BUILD_BENCH OR EGP_BUILD_CONVERTER) AND NOT CMAKE_DISABLE_FIND_PACKAGE_OpenCV)
+  egp_find_library(opencv_core opencv2/core.hpp opencv_core opencv4)
+  egp_find_library(opencv_imgproc opencv2/imgproc.hpp opencv_imgproc opencv4)
+  egp_find_library(opencv_imgcodecs opencv2/imgcodecs.hpp opencv_imgcodecs opencv4)
+  set_property(TARGET egp::opencv_imgproc APPEND PROPERTY INTERFACE_LINK_LIBRARIES egp::opencv_core)
+  set_property(TARGET egp::opencv_imgcodecs APPEND PROPERTY INTERFACE_LINK_LIBRARIES egp::opencv_imgproc)
+elseif(EGP_BUILD_TESTS OR EGP_BUILD_BENCH)
+  message(FATAL_ERROR "egopose: the tests and benchmarks need OpenCV (its pre-processing is their reference); "
+                      "configure with -DEGP_BUILD_TESTS=OFF -DEGP_BUILD_BENCH=OFF for a build without it")
+endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(FlatBuffers CONFIG REQUIRED)

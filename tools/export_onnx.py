@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Export HMD-EgoPose to ONNX the way the original pipeline does (spec §5, §10).
+"""Export HMD-EgoPose to ONNX the way the original pipeline does (docs/network.md, "Outputs").
 
 Writes DIR/BASE.onnx, DIR/BASE.input.npy (the (1,3,S,S) float32 sample input) and
 DIR/BASE.reference.npz (PyTorch eval outputs for that input, keyed by output name,

@@ -8,6 +8,7 @@ stamp holds a hash of the model and export code, EXPORT_SOURCES).
   /usr/bin/python3 tools/export_test_models.py [--out-dir build/models] [--only NAME ...] [--jobs N]
 """
 import argparse
+import ast
 import concurrent.futures
 import hashlib
 import multiprocessing
@@ -25,8 +26,20 @@ VARIANTS = [(op, 256, False) for op in range(9, 18)] + [(11, 256, True), (17, 25
 SUFFIXES = (".onnx", ".input.npy", ".reference.npz")
 
 
-# The code that shapes an export's bytes; a change to any of it re-exports every variant.
+# The code that shapes an export's bytes; a change to any of it (not to its comments or
+# docstrings) re-exports every variant.
 EXPORT_SOURCES = ["tools/export_onnx.py", "tools/onnx_static_pad.py", "tools/dependencies.py", "tools/__init__.py"]
+
+
+def code_without_docs(path):
+    """The file's syntax tree without docstrings (comments are not in it): what shapes an export."""
+    tree = ast.parse(path.read_text(), str(path))
+    for node in ast.walk(tree):
+        body = getattr(node, "body", None)
+        if isinstance(body, list) and body and isinstance(body[0], ast.Expr) and \
+                isinstance(body[0].value, ast.Constant) and isinstance(body[0].value.value, str):
+            node.body = body[1:] or [ast.Pass()]
+    return ast.dump(tree)
 
 
 def code_hash():
@@ -34,7 +47,7 @@ def code_hash():
     sources = sorted((ROOT / "tools" / "model").glob("*.py")) + [ROOT / p for p in EXPORT_SOURCES]
     for path in sources:
         h.update(path.name.encode())
-        h.update(path.read_bytes())
+        h.update(code_without_docs(path).encode())
     return h.hexdigest()[:16]
 
 

@@ -10,6 +10,7 @@ packages=(
   libxnnpack-dev libpthreadpool-dev libcpuinfo-dev        # kernels (xnnpack.h includes pthreadpool.h)
   libflatbuffers-dev flatbuffers-compiler                 # the .egp format
   libeigen3-dev libopencv-core-dev libopencv-imgproc-dev  # pose math, pre-processing twin
+  libopencv-imgcodecs-dev                                 # the CLI's PNG/JPEG frames and overlays
   doctest-dev libbenchmark-dev                            # tests, benchmarks
   libonnx-dev libprotobuf-dev protobuf-compiler           # converter
   python3 python3-numpy python3-torch python3-onnx        # reference network and export

@@ -1,5 +1,4 @@
 # Kernel benchmarks (Google Benchmark): ref vs every available ISA on the network's shapes.
-# The lead adds this folder from bench/CMakeLists.txt with add_subdirectory(kernels).
 find_package(benchmark REQUIRED)
 
 add_executable(egp_kernel_bench kernel_bench.cc)

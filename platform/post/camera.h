@@ -1,8 +1,8 @@
-// Camera intrinsics and the per-frame decoding parameters (spec §7.4, §8).
+// Camera intrinsics and the per-frame decoding parameters (docs/network.md, "Decoding" and "Camera and crop").
 //
 // The network regresses the drill's translation as a centre point (u, v) in input pixels plus a
 // depth Tz, and learned depth-from-size for the training camera: fx = fy = 480 px on a 256 x 256
-// image (spec §7.4). Decoding needs the 6-vector [fx, fy, px, py, tz_scale, image_scale]:
+// image (docs/network.md, "Decoding"). Decoding needs the 6-vector [fx, fy, px, py, tz_scale, image_scale]:
 //   u' = u / image_scale,  Tz = tz_raw · tz_scale · depth_scale  (mm),
 //   Tx = (u' - px) · Tz / fx,  Ty = (v' - py) · Tz / fy,  metres = mm / 1000.
 // Two ways to fill it:

@@ -1,11 +1,11 @@
 // Post-processing: the five raw heads -> detections with a 6DoF drill pose and 21 hand joints
-// (spec §7).
+// (docs/network.md, "Decoding").
 //
 //  1. Candidates: anchors whose score is finite and > score_threshold (NaN never passes) and
 //     whose 73 raw values (box 4, rotation 3, translation 3, hand 63) are all finite. A
 //     non-finite candidate is skipped as if it were absent.
 //  2. Order: score descending, anchor index ascending on ties.
-//  3. Boxes (§7.1): (ty, tx, th, tw) against anchor (x1, y1, x2, y2): cx = cxa + tx·wa,
+//  3. Boxes: (ty, tx, th, tw) against anchor (x1, y1, x2, y2): cx = cxa + tx·wa,
 //     cy = cya + ty·ha, w = e^tw·wa, h = e^th·ha, then (cx ∓ w/2, cy ∓ h/2) clipped to
 //     [0, S-1] (a NaN coordinate clips to 0). Double precision.
 //  4. Greedy NMS on the clipped boxes: a candidate is dropped when its IoU with an already kept

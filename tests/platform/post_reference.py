@@ -17,7 +17,7 @@ Writes, into DIR:
     expected.npy            (D, 88) float32, one row per detection, best first:
         anchor, score, box_input[4], box_frame[4], rotation[3], R[9] (row-major),
         translation[3] (m), hand[63] (m)
-The formulas follow spec §6-§8 and are written here from scratch (vectorized NumPy, the
+The formulas follow docs/network.md (Anchors, Decoding, Camera) and are written here from scratch (vectorized NumPy, the
 upstream RetinaNet anchor recipe with np.tile / np.repeat), not translated from the C++.
 """
 import sys

@@ -1,4 +1,4 @@
-"""load_checkpoint: accepted layouts, strict key matching and clear errors (spec §10)."""
+"""load_checkpoint: accepted layouts, strict key matching and clear errors (docs/network.md, "Weights and checkpoints")."""
 import sys
 import tempfile
 import unittest

@@ -1,4 +1,4 @@
-"""One real export (opset 9 at 128, the original pipeline's format) plus CLI checks (spec §5)."""
+"""One real export (opset 9 at 128, the original pipeline's format) plus CLI checks (docs/network.md, "Outputs")."""
 import collections
 import contextlib
 import io
@@ -76,7 +76,7 @@ class ExportTest(unittest.TestCase):
                 self.assertEqual(static_shape(output), shapes[output.name])
 
     def test_node_counts_match_the_original_export(self):
-        # Spec §5 (torch 1.13 re-export of the original, opset 9); Identity is not emitted here.
+        # A torch 1.13 re-export of the original at opset 9; Identity is not emitted here.
         counts = collections.Counter(n.op_type for n in self.model.graph.node)
         expected = {"Conv": 344, "Pad": 328, "Mul": 220, "Sigmoid": 164, "Add": 66, "Gather": 57,
                     "Reshape": 35, "Transpose": 30, "Relu": 24, "ReduceSum": 24, "Div": 24,

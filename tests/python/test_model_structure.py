@@ -1,4 +1,4 @@
-"""Parameter counts, state_dict names/shapes and output shapes (spec §2-§5, §9, §10)."""
+"""Parameter counts, state_dict names/shapes and output shapes (docs/network.md)."""
 import sys
 import unittest
 from pathlib import Path
@@ -83,7 +83,7 @@ class ParameterCountTest(unittest.TestCase):
 
     def test_registration_order_matches_original(self):
         # The original's --freeze_backbone froze the first 228 tensors: BiFPN 168,
-        # regressor 42, classifier 18 (spec §14); our order must be the same.
+        # regressor 42, classifier 18; our order must be the same.
         names = [n for n, _ in self.model.named_parameters()]
         self.assertTrue(all(n.startswith("bifpn.") for n in names[:168]))
         self.assertTrue(all(n.startswith("regressor.") for n in names[168:210]))

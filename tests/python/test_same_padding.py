@@ -1,4 +1,4 @@
-"""TF-SAME padding amounts and zero-padded max-pools (spec §2.1)."""
+"""TF-SAME padding amounts and zero-padded max-pools (docs/network.md, "Body")."""
 import sys
 import unittest
 from pathlib import Path

@@ -1,4 +1,4 @@
-"""PyTorch definition of HMD-EgoPose (iter=0, 1 class), written from the network spec §2-§10."""
+"""PyTorch definition of HMD-EgoPose (iter=0, 1 class), described in docs/network.md."""
 from ..dependencies import require_modules
 
 require_modules("torch")  # before any torch import: says what to install if it is missing

@@ -1,4 +1,4 @@
-"""One BiFPN cell with fast normalized fusion (spec §3, EfficientDet-D0 settings)."""
+"""One BiFPN cell with fast normalized fusion (EfficientDet-D0 settings, docs/network.md "Body")."""
 import torch
 from torch import nn
 

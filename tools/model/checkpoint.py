@@ -1,4 +1,4 @@
-"""Loading trained HMD-EgoPose weights into HmdEgoPose with strict key matching (spec §10).
+"""Loading trained HMD-EgoPose weights into HmdEgoPose with strict key matching.
 
 Accepted layouts: a raw state_dict; one whose keys carry the training-wrapper prefix
 `model.` (real_colibri runs) or `model.module.` (DataParallel, syn_colibri runs) or

@@ -1,7 +1,7 @@
-"""EfficientNet-B0 backbone, Zylo117 variant, head/FC removed (spec §2).
+"""EfficientNet-B0 backbone, Zylo117 variant, head/FC removed (docs/network.md, "Body").
 
 Attribute names (_conv_stem, _bn0, _blocks, _expand_conv, ...) are chosen so that the
-state_dict keys match the original checkpoints (spec §10).
+state_dict keys match the original checkpoints (docs/network.md, "Weights and checkpoints").
 """
 from collections import namedtuple
 
@@ -88,7 +88,7 @@ class BackboneNet(nn.Module):
     """Runs EfficientNet-B0 and returns the C3, C4, C5 taps (strides 8, 16, 32).
 
     A tap is the tensor entering each stride-2 block, plus the last block's output;
-    the original keeps the last three of those (spec §2, "How the taps are chosen").
+    the original keeps the last three of those.
     """
 
     def __init__(self):

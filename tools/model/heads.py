@@ -1,4 +1,4 @@
-"""The five prediction heads (spec §4).
+"""The five prediction heads (docs/network.md, "Body" and "Outputs").
 
 Each head runs the same 3 SeparableConvBlocks on all 5 levels (weights shared across
 levels), each followed by a level-specific BN and Swish, then a final SeparableConvBlock

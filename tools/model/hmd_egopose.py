@@ -1,4 +1,4 @@
-"""HMD-EgoPose at iter=0: EfficientNet-B0 + 3-cell BiFPN + five heads (spec §2-§5)."""
+"""HMD-EgoPose at iter=0: EfficientNet-B0 + 3-cell BiFPN + five heads (docs/network.md)."""
 from torch import nn
 
 from .bifpn import BiFPNCell

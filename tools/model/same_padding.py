@@ -1,4 +1,4 @@
-"""TF-style "SAME" padding, computed from the actual input size at run time (spec §2.1).
+"""TF-style "SAME" padding, computed from the actual input size at run time (docs/network.md, "Body").
 
 Both convolutions and max-pools pad with constant zeros via F.pad, as the original
 Zylo117 code does. For max-pools this differs from true TF SAME pooling (-inf padding)
@@ -23,7 +23,7 @@ def pad_same(x, kernel, stride):
     top, bottom = same_padding_amounts(int(height), kernel, stride)
     left, right = same_padding_amounts(int(width), kernel, stride)
     # A k1 conv pads by zero here too; the export then carries a no-op Pad node,
-    # exactly as the original network does (spec §2.1: 193 all-zero Pads).
+    # exactly as the original network does (193 all-zero Pads in an opset-9 export).
     return F.pad(x, [left, right, top, bottom])
 
 

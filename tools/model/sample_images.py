@@ -1,4 +1,4 @@
-"""Seeded, image-like network inputs: smooth RGB noise, ImageNet-normalized (spec §1).
+"""Seeded, image-like network inputs: smooth RGB noise, ImageNet-normalized (docs/network.md, "Input").
 
 Values fall in [(0 - mean) / std, (1 - mean) / std], i.e. about [-2.12, 2.64], like
 real preprocessed frames, so exported reference outputs exercise realistic ranges.
