@@ -64,6 +64,7 @@ def parse_args(argv):
     p.add_argument("--log-every", type=int, default=10)
     p.add_argument("--threads", type=int, default=2, help="torch threads when the machine is otherwise idle")
     p.add_argument("--workers", type=int, default=1)
+    p.add_argument("--rotation-weight", type=float, default=1.0, help="weight of the rotation loss")
     p.add_argument("--resume", action="store_true")
     return p.parse_args(argv)
 
@@ -103,15 +104,21 @@ def main(argv=None):
     torch.manual_seed(args.seed)
     args.out_dir.mkdir(parents=True, exist_ok=True)
     checkpoint_path = args.out_dir / "last.pth"
-    model = initial_model(args.size, args.init_seed)
+    resuming = args.resume and checkpoint_path.exists()
+    model = HmdEgoPose() if resuming else initial_model(args.size, args.init_seed)
     optimizer = torch.optim.Adam(model.parameters(), lr=args.lr)
-    state = {"step": 0, "elapsed_s": 0.0, "history": [], "args": {k: str(v) for k, v in vars(args).items()}}
-    if args.resume and checkpoint_path.exists():
+    state = {"step": 0, "elapsed_s": 0.0, "history": [], "args": {k: str(v) for k, v in vars(args).items()},
+             "runs": []}
+    if resuming:
         saved = torch.load(str(checkpoint_path), map_location="cpu")
         model.load_state_dict(saved["model"])
         optimizer.load_state_dict(saved["optimizer"])
-        state.update({k: saved[k] for k in ("step", "elapsed_s", "history")})
+        state.update({k: saved[k] for k in ("step", "elapsed_s", "history") if k in saved})
+        state["runs"] = saved.get("runs", [{"from_step": 0, "args": saved.get("args")}])
         print(f"resumed at step {state['step']} ({state['elapsed_s'] / 60:.1f} min trained)", flush=True)
+    # Each (re)start with its arguments, so the provenance says what changed when.
+    state["runs"].append({"from_step": state["step"], "args": state["args"]})
+    losses.WEIGHTS["rotation"] = args.rotation_weight
     model.train()
     points = torch.tensor(drill_mesh.metric_points(), dtype=torch.float32)
     data = SyntheticDrillFrames(args.seed, args.size)
@@ -128,7 +135,7 @@ def main(argv=None):
     started = time.monotonic() - state["elapsed_s"]
     window = time.monotonic()
     for batch in loader:
-        if state["step"] % THREAD_CHECK_STEPS == 0:
+        if state["step"] % THREAD_CHECK_STEPS == 0 or state["step"] == state["runs"][-1]["from_step"]:
             torch.set_num_threads(pick_threads(args.threads))
         elapsed = time.monotonic() - started
         lr = learning_rate(args, state["step"], elapsed)

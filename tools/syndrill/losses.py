@@ -13,7 +13,8 @@ BOX_BETA = 1.0 / 9.0          # smooth-L1 sigma 3, as keras-retinanet / Efficien
 ROTATION_MM_PER_UNIT = 50.0   # mean point distance of 50 mm -> loss 1
 DEPTH_UNIT_M = 0.05           # tz error of 5 cm -> 1 unit of smooth-L1
 HAND_UNIT_M = 0.05
-WEIGHTS = {"class": 1.0, "box": 1.0, "rotation": 1.0, "translation": 1.0, "hand": 1.0}
+ROTATION_VECTOR_UNIT = 0.2    # rad
+WEIGHTS = {"class": 1.0, "box": 1.0, "rotation": 1.0, "rotation_vector": 0.1, "translation": 1.0, "hand": 1.0}
 
 
 def rodrigues(vectors):
@@ -55,6 +56,11 @@ def pose_losses(outputs, batch, points_mm):
     R_true = batch["R"][pos_b]
     diff = (R_pred - R_true) @ points_mm.T  # (P, 3, V)
     losses["rotation"] = diff.norm(dim=1).mean() / ROTATION_MM_PER_UNIT
+    # The point loss alone is periodic in the axis-angle (r and r + 2 pi r/|r| are one rotation),
+    # and the first run's head drifted across branches (prediction spread of 3-6 rad at step 629
+    # for a 27 deg error). A direct term on the principal-branch vector keeps it on one branch.
+    direct = smooth_l1((math.pi * rotation[pos_b, pos_a] - batch["rvec"][pos_b]) / ROTATION_VECTOR_UNIT, BOX_BETA)
+    losses["rotation_vector"] = direct.sum(1).mean()
     t_pred, t_true = translation[pos_b, pos_a], batch["translation_targets"][pos_b, pos_a]
     xy = smooth_l1(t_pred[:, :2] - t_true[:, :2], BOX_BETA).sum(1)
     z = smooth_l1((t_pred[:, 2] - t_true[:, 2]) / DEPTH_UNIT_M, BOX_BETA)

@@ -43,9 +43,20 @@ def encode_example(image, label, anchor_set):
         "box_targets": torch.from_numpy(box_targets),
         "translation_targets": torch.from_numpy(translation_targets),
         "R": torch.tensor(label["R"], dtype=torch.float32).view(3, 3),
+        "rvec": torch.tensor(rotation_vector(np.asarray(label["R"]).reshape(3, 3)), dtype=torch.float32),
         "t": torch.tensor(label["t"], dtype=torch.float32),
         "hand": torch.tensor(label["hand"], dtype=torch.float32),
     }
+
+
+def rotation_vector(R):
+    """Axis-angle (radians, principal branch |r| < pi) of a rotation matrix; the training range
+    stays well below pi, where this is smooth."""
+    angle = np.arccos(np.clip((np.trace(R) - 1.0) / 2.0, -1.0, 1.0))
+    if angle < 1e-9:
+        return np.zeros(3)
+    axis = np.array([R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]]) / (2.0 * np.sin(angle))
+    return axis * angle
 
 
 def worker_init(_):
