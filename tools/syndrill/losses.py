@@ -56,9 +56,10 @@ def pose_losses(outputs, batch, points_mm):
     R_true = batch["R"][pos_b]
     diff = (R_pred - R_true) @ points_mm.T  # (P, 3, V)
     losses["rotation"] = diff.norm(dim=1).mean() / ROTATION_MM_PER_UNIT
-    # The point loss alone is periodic in the axis-angle (r and r + 2 pi r/|r| are one rotation),
-    # and the first run's head drifted across branches (prediction spread of 3-6 rad at step 629
-    # for a 27 deg error). A direct term on the principal-branch vector keeps it on one branch.
+    # The point loss is periodic in the axis-angle (r and r + 2 pi r/|r| are one rotation); a
+    # small direct term on the principal-branch vector (the pose range stays far from pi) adds a
+    # signal that is not. (Added at step 838 of the shipped run, when the rotation had stalled
+    # near the range's mean; the predictions were on the principal branch all along.)
     direct = smooth_l1((math.pi * rotation[pos_b, pos_a] - batch["rvec"][pos_b]) / ROTATION_VECTOR_UNIT, BOX_BETA)
     losses["rotation_vector"] = direct.sum(1).mean()
     t_pred, t_true = translation[pos_b, pos_a], batch["translation_targets"][pos_b, pos_a]
