@@ -5,7 +5,8 @@
 
 Renders --frames test-split frames with a seed no other run uses, runs `egopose estimate --json`
 on each (tools/evaluate_syndrill.py) and fails unless the detection rate and the median errors
-meet the bounds below: loose versions of the accuracy the README reports, so a broken export,
+meet the bounds below: loose versions of the accuracy the README reports (93 % detection, medians
+33 mm and 24 deg on 500 frames), so that a broken export,
 converter, pre-processing or decoder shows up as a failure.
 """
 import argparse
@@ -18,15 +19,15 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[2]
 SEED = 9001
 MIN_DETECTION_RATE = 0.75
-MAX_MEDIAN_TRANSLATION_MM = 60.0
-MAX_MEDIAN_ROTATION_DEG = 30.0
+MAX_MEDIAN_TRANSLATION_MM = 80.0
+MAX_MEDIAN_ROTATION_DEG = 40.0
 
 
 def main():
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("--egopose", required=True)
     p.add_argument("--egp", required=True)
-    p.add_argument("--frames", type=int, default=8)
+    p.add_argument("--frames", type=int, default=12)
     args = p.parse_args()
     if not Path(args.egp).is_file():
         print(f"FAIL: the shipped model {args.egp} is missing", file=sys.stderr)

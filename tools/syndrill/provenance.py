@@ -42,6 +42,8 @@ def main(argv=None):
             "first_logged_losses": history[0] if history else None,
             "last_logged_losses": history[-1] if history else None,
             "loss_curve_every_100_steps": [h for h in history if h["step"] % 100 == 0],
+            "runs": saved.get("runs", []),
+            "note": "rotation weight 3 from step 721, direct axis-angle term (weight 0.1) from step 838",
         },
         "data": {
             "camera": "rendered at 256x256, fx = fy = 480, cx = cy = 128; resized to the input size (area)",
