@@ -76,8 +76,10 @@ void Model::release_buffer(int buffer_index) const {
 
 int Model::find_output(const std::string& name) const {
   const auto* outs = graph_->outputs();
-  for (uint32_t i = 0; i < outs->size(); ++i)
-    if (tensor(outs->Get(i)).name()->str() == name) return static_cast<int>(i);
+  for (uint32_t i = 0; i < outs->size(); ++i) {
+    const flatbuffers::String* n = tensor(outs->Get(i)).name();  // names are optional in the schema
+    if (n && n->string_view() == name) return static_cast<int>(i);
+  }
   return -1;
 }
 

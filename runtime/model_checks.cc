@@ -94,7 +94,9 @@ class GraphChecker {
   }
 
   Status check_io() {
-    if (g_.inputs()->size() == 0) return fail("the graph has no inputs");
+    // A session feeds exactly one input (the camera crop), so the loader admits nothing else.
+    if (g_.inputs()->size() != 1)
+      return unsupported(where_ + ": the graph has " + std::to_string(g_.inputs()->size()) + " inputs (exactly 1 is supported)");
     if (g_.outputs()->size() == 0) return fail("the graph has no outputs");
     for (int32_t t : *g_.inputs()) {
       if (!valid_tensor(t)) return fail("graph input index " + std::to_string(t) + " is out of range");
@@ -268,7 +270,7 @@ class GraphChecker {
         EGP_RETURN_IF_ERROR(expect_arity(op, 2, 2, 1));
         EGP_RETURN_IF_ERROR(expect_shape(in_shape(op, 1), in_shape(op, 0), "second input"));
         EGP_RETURN_IF_ERROR(expect_shape(out_shape(op), in_shape(op, 0), "output"));
-        return check_activation(op.params_as_Add()->activation());
+        return check_activation(op.params_as_Add()->activation(), /*swish_only=*/true);
       case fb::OpParams::Mul: {
         EGP_RETURN_IF_ERROR(expect_arity(op, 2, 2, 1));
         const Shape& a = in_shape(op, 0);
@@ -323,11 +325,15 @@ class GraphChecker {
         return fail(op_name_ + ": input " + std::to_string(i) + " of shape " + shape_string(in) +
                     " does not map onto the output shape " + shape_string(out));
     }
-    return check_activation(p->activation());
+    return check_activation(p->activation(), /*swish_only=*/true);
   }
 
-  Status check_activation(fb::Activation a) const {
+  // Convolutions run every activation; Add and WeightedSum fuse only swish into their kernels.
+  Status check_activation(fb::Activation a, bool swish_only = false) const {
     if (a > fb::Activation::MAX) return fail(op_name_ + ": unknown activation");
+    if (swish_only && a != fb::Activation::NONE && a != fb::Activation::SWISH)
+      return unsupported(where_ + ": " + op_name_ + ": fused activation " + fb::EnumNameActivation(a) +
+                         " (this op fuses only NONE or SWISH)");
     return Status();
   }
 

@@ -68,7 +68,8 @@ class Writer {
     encode_file_header(header, file->data());
     std::memcpy(file->data() + header.graph_offset, fbb_.GetBufferPointer(), fbb_.GetSize());
     for (const BufferSlot& b : buffers_) {
-      std::memcpy(file->data() + header.weights_offset + b.offset, b.bytes.data(), b.bytes.size());
+      // An empty buffer's data() may be null, which memcpy must not see even for 0 bytes.
+      if (!b.bytes.empty()) std::memcpy(file->data() + header.weights_offset + b.offset, b.bytes.data(), b.bytes.size());
     }
     flatbuffers::Verifier verifier(file->data() + header.graph_offset, header.graph_size);
     if (!fb::VerifyModelBuffer(verifier)) return internal_error("the emitted flatbuffer does not verify");

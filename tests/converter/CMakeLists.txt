@@ -19,6 +19,7 @@ egp_add_test_binary(egp_converter_tests
   emit_test.cc
   tiny_parity_test.cc
   reject_test.cc
+  gate_test.cc
   network_test.cc)
 target_link_libraries(egp_converter_tests PRIVATE egp_converter egp_platform egp_status)
 target_compile_definitions(egp_converter_tests PRIVATE EGP_PASS_MODELS_DIR="${EGP_PASS_MODELS_DIR}")

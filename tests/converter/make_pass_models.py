@@ -5,7 +5,8 @@ Each model isolates one pattern of the real network (F.pad SAME padding, zero-pa
 BiFPN fusion with upsample or pool, SE block, BN kept, a two-level head) and is exported with
 torch's own symbolics, so at opset 13 every F.pad drags along the in-graph pads subgraph the
 converter has to fold. For NAME it writes NAME.onnx, NAME.input.npy and NAME.reference.npz
-(PyTorch outputs keyed by output name). It also writes the models the rejection tests use.
+(PyTorch outputs keyed by output name). It also writes the models the rejection tests use, and
+two hand-built ones the runtime's loader must stop the converter from writing.
 
   /usr/bin/python3 tests/converter/make_pass_models.py OUT_DIR
 """
@@ -14,6 +15,7 @@ import warnings
 from pathlib import Path
 
 import numpy as np
+import onnx
 import torch
 import torch.nn.functional as F
 from torch import nn
@@ -263,6 +265,25 @@ def export(module, sample, path, opset, output_names, keep_bn=False, dynamic=Fal
                           output_names=output_names, **kwargs)
 
 
+def write_gate_models(out_dir):
+    """Hand-built graphs (torch never exports them) whose conversion the runtime's loader must
+    stop: a Conv with kernel_shape [0,0] and a Resize with scales [1,1,0,0]."""
+    from onnx import TensorProto, helper, numpy_helper
+
+    def save(name, node, initializers):
+        graph = helper.make_graph(
+            [node], name, [helper.make_tensor_value_info("input", TensorProto.FLOAT, [1, 3, SIZE, SIZE])],
+            [helper.make_tensor_value_info("out", TensorProto.FLOAT, None)],
+            initializer=[numpy_helper.from_array(v, k) for k, v in initializers.items()])
+        model = helper.make_model(graph, opset_imports=[helper.make_opsetid("", 13)], producer_name="gate")
+        onnx.save(model, str(out_dir / f"{name}.onnx"))
+
+    save("conv_kernel_zero", helper.make_node("Conv", ["input", "w"], ["out"], kernel_shape=[0, 0]),
+         {"w": np.zeros((8, 3, 0, 0), np.float32)})
+    save("resize_scales_zero", helper.make_node("Resize", ["input", "roi", "scales"], ["out"], mode="nearest"),
+         {"roi": np.zeros((0,), np.float32), "scales": np.array([1, 1, 0, 0], np.float32)})
+
+
 def main(argv):
     if len(argv) != 2:
         print(__doc__, file=sys.stderr)
@@ -293,6 +314,7 @@ def main(argv):
     export(Dilated().eval(), sample, out_dir / "unsupported_attribute.onnx", 13, ["out"])
     export(ConvSwish().eval(), sample, out_dir / "dynamic_input.onnx", 13, ["out"], dynamic=True)
     export(ConvSwish().eval(), torch.randn(1, 3, 96, 96), out_dir / "size_96.onnx", 13, ["out"])
+    write_gate_models(out_dir)
     (out_dir / "pass_models.stamp").write_text("ok\n")
     return 0
 

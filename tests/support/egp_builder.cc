@@ -14,6 +14,11 @@ int EgpBuilder::add_tensor(const std::string& name, const std::vector<int32_t>& 
   return static_cast<int>(tensors_.size()) - 1;
 }
 
+int EgpBuilder::add_unnamed_tensor(const std::vector<int32_t>& shape) {
+  tensors_.push_back(fb::CreateTensor(fbb_, 0, fbb_.CreateVector(shape)));
+  return static_cast<int>(tensors_.size()) - 1;
+}
+
 int EgpBuilder::add_buffer(const std::vector<float>& values) {
   weights_.resize((weights_.size() + kWeightsAlignment - 1) / kWeightsAlignment * kWeightsAlignment);
   const uint64_t offset = weights_.size();

@@ -16,6 +16,8 @@ class EgpBuilder {
 
   int add_tensor(const std::string& name, const std::vector<int32_t>& shape, const std::vector<int32_t>& onnx_shape = {},
                  int view_of = -1, int64_t view_offset = 0);
+  // A tensor whose optional name field is absent (not an empty string).
+  int add_unnamed_tensor(const std::vector<int32_t>& shape);
   int add_buffer(const std::vector<float>& values);
   // params: an offset made with fb::CreateConv2D(fbb(), ...) etc.
   void add_op(fb::OpParams type, flatbuffers::Offset<void> params, const std::vector<int32_t>& inputs,

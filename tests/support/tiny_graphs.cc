@@ -83,4 +83,12 @@ std::vector<uint8_t> fusion_graph() {
   return b.finish({in}, {flat, fused});
 }
 
+std::vector<uint8_t> unnamed_output_graph(int side, int channels) {
+  EgpBuilder b;
+  const int in = b.add_tensor("input", {1, side, side, channels});
+  const int out = b.add_unnamed_tensor({1, side, side, channels});
+  b.add_op(fb::OpParams::Swish, fb::CreateSwish(b.fbb()).Union(), {in}, {out}, "swish");
+  return b.finish({in}, {out});
+}
+
 }  // namespace egp::test
