@@ -33,8 +33,11 @@ target_compile_definitions(egopose_shared PRIVATE EGOPOSE_BUILDING_DLL=1)
 set_target_properties(egopose_shared PROPERTIES OUTPUT_NAME egopose CXX_VISIBILITY_PRESET hidden
                       VISIBILITY_INLINES_HIDDEN ON)
 if(CMAKE_SYSTEM_NAME STREQUAL "Linux" OR CMAKE_SYSTEM_NAME STREQUAL "Android")
-  # Only the egopose_* entry points: nothing from the static libraries linked in.
-  target_link_options(egopose_shared PRIVATE -Wl,--exclude-libs,ALL)
+  # Only the egopose_* entry points: nothing from the static libraries linked in, and no
+  # libstdc++ symbols (tests/platform checks the export list).
+  set(egp_exports_map ${CMAKE_CURRENT_SOURCE_DIR}/capi/egopose_exports.map)
+  target_link_options(egopose_shared PRIVATE -Wl,--exclude-libs,ALL -Wl,--version-script=${egp_exports_map})
+  set_target_properties(egopose_shared PROPERTIES LINK_DEPENDS ${egp_exports_map})
 endif()
 
 add_executable(egopose cli/main.cc cli/cli_args.cc cli/run_command.cc cli/bench_command.cc cli/demo_command.cc

@@ -86,7 +86,8 @@ typedef struct egopose_camera {
 
 typedef struct egopose_options {
   uint32_t struct_size;
-  int32_t threads;           /* inference threads, 1..64; fixed at create */
+  int32_t threads;           /* inference threads: 0 = one per available core (default), or 1..64,
+                                capped at the available cores; fixed at create */
   float score_threshold;     /* default 0.5 */
   float nms_iou;             /* default 0.5 */
   int32_t max_detections;    /* after NMS, default 10 */

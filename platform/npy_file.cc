@@ -1,22 +1,21 @@
 #include "platform/npy_file.h"
 
+#include <cerrno>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
-#include <iterator>
+#include <limits>
 #include <sstream>
+
+#include "runtime/read_file.h"
 
 namespace egp {
 namespace {
 
 constexpr char kNpyMagic[] = "\x93NUMPY";
 
-Status read_whole_file(const std::string& path, std::vector<uint8_t>* bytes) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return io_error("cannot open '" + path + "'");
-  bytes->assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  if (in.bad()) return io_error("cannot read '" + path + "'");
-  return Status();
-}
+// np.save output of anything this project exchanges is far below this; a larger file is an error.
+constexpr size_t kMaxNpyFileBytes = size_t{1} << 31;
 
 uint32_t read_le(const uint8_t* p, int bytes) {
   uint32_t v = 0;
@@ -61,13 +60,21 @@ Status parse_npy(const uint8_t* bytes, size_t size, const std::string& where, Np
   if (dims.size() < 2 || dims.front() != '(') return invalid_argument(where + ": bad shape in .npy header");
   out->shape.clear();
   std::stringstream ss(dims.substr(1, dims.size() - 2));
+  int64_t n = 1;
   for (std::string item; std::getline(ss, item, ',');) {
     if (item.find_first_not_of(' ') == std::string::npos) continue;
-    long long d = std::strtoll(item.c_str(), nullptr, 10);
-    if (d < 0) return invalid_argument(where + ": negative dimension");
+    errno = 0;
+    char* end = nullptr;
+    const long long d = std::strtoll(item.c_str(), &end, 10);
+    if (errno || end == item.c_str() || std::string(end).find_first_not_of(' ') != std::string::npos)
+      return invalid_argument(where + ": shape entry '" + item + "' is not an integer");
+    if (d < 0) return invalid_argument(where + ": negative dimension " + std::to_string(d));
+    // The element count must fit int64 (and the data must fit the file, checked below).
+    if (d > 0 && n > std::numeric_limits<int64_t>::max() / d)
+      return invalid_argument(where + ": shape " + dims + " has more elements than fit in 64 bits");
+    n *= d;
     out->shape.push_back(d);
   }
-  const int64_t n = out->numel();
   if (static_cast<uint64_t>(n) > (size - data_at) / 4)
     return invalid_argument(where + ": truncated data (" + std::to_string(n) + " floats expected)");
   out->data.resize(static_cast<size_t>(n));
@@ -77,7 +84,7 @@ Status parse_npy(const uint8_t* bytes, size_t size, const std::string& where, Np
 
 Status read_npy(const std::string& path, NpyArray* out) {
   std::vector<uint8_t> bytes;
-  EGP_RETURN_IF_ERROR(read_whole_file(path, &bytes));
+  EGP_RETURN_IF_ERROR(read_regular_file(path, kMaxNpyFileBytes, ".npy file", &bytes));
   return parse_npy(bytes.data(), bytes.size(), path, out);
 }
 
@@ -107,7 +114,7 @@ Status write_npy(const std::string& path, const std::vector<int64_t>& shape, con
 
 Status read_npz(const std::string& path, std::map<std::string, NpyArray>* out) {
   std::vector<uint8_t> bytes;
-  EGP_RETURN_IF_ERROR(read_whole_file(path, &bytes));
+  EGP_RETURN_IF_ERROR(read_regular_file(path, kMaxNpyFileBytes, ".npz file", &bytes));
   out->clear();
   // Walk the local file headers (PK\3\4); np.savez stores members without compression.
   size_t at = 0;

@@ -12,7 +12,8 @@ add_library(egp_format INTERFACE)
 add_dependencies(egp_format egp_schema)
 target_link_libraries(egp_format INTERFACE egp_options flatbuffers::flatbuffers)
 
-add_library(egp_status STATIC status.cc)
+# Status, and the guarded whole-file read every input path goes through.
+add_library(egp_status STATIC status.cc read_file.cc)
 target_link_libraries(egp_status PUBLIC egp_options)
 
 # The on-device executor: load (Model), prepare and run (Session).
@@ -26,6 +27,7 @@ add_library(egp_runtime STATIC
   page_memory.cc
   xnnpack_setup.cc
   session.cc
+  core_count.cc
   ops/prepared_op.cc
   ops/op_factories.cc
   ops/activation_pass.cc

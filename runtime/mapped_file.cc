@@ -16,6 +16,8 @@
 #include <cstdio>
 #endif
 
+#include "runtime/read_file.h"
+
 namespace egp {
 
 MappedFile::~MappedFile() {
@@ -42,14 +44,11 @@ Status MappedFile::copy_of(const void* data, size_t size, std::unique_ptr<Mapped
 
 #if EGP_HAVE_MMAP
 Status MappedFile::open(const std::string& path, std::unique_ptr<MappedFile>* out) {
-  int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) return io_error("cannot open '" + path + "': " + std::strerror(errno));
-  struct stat st;
-  if (fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
-    ::close(fd);
-    return io_error("'" + path + "' is not a regular file");
-  }
-  const size_t size = static_cast<size_t>(st.st_size);
+  // Checked to be a regular file before anything could block (a FIFO without a writer would).
+  int fd = -1;
+  uint64_t file_size = 0;
+  EGP_RETURN_IF_ERROR(open_regular_file(path, "model file", &fd, &file_size));
+  const size_t size = static_cast<size_t>(file_size);
   if (size == 0) {
     ::close(fd);
     return invalid_model("'" + path + "' is empty");

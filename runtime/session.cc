@@ -1,10 +1,12 @@
 #include "runtime/session.h"
 
+#include <algorithm>
 #include <cstdlib>
 #include <map>
 
 #include "kernels/kernel_table.h"
 #include "runtime/arena_plan.h"
+#include "runtime/core_count.h"
 #include "runtime/op_cost.h"
 #include "runtime/page_memory.h"
 #include "runtime/ops/op_factories.h"
@@ -30,6 +32,14 @@ TensorView make_view(const fb::Tensor& t, float* data) {
 
 }  // namespace
 
+int effective_threads(int requested) {
+  const int cores = available_cores();
+  if (requested <= 0) return cores;
+  // The pool's workers spin between ops: a worker without a core of its own stalls every op
+  // until the scheduler gets round to it (3 threads on 2 cores were 100x slower than 2).
+  return std::min(requested, cores);
+}
+
 Session::~Session() {
   ops_.clear();  // operators first: they reference the arena and the pool
   if (threadpool_) pthreadpool_destroy(threadpool_);
@@ -37,8 +47,9 @@ Session::~Session() {
 }
 
 Status Session::create(const Model& model, const SessionOptions& options, std::unique_ptr<Session>* out) {
-  if (options.threads < 1 || options.threads > 64)
-    return invalid_argument("threads must be 1..64, got " + std::to_string(options.threads));
+  if (options.threads < 0 || options.threads > kMaxSessionThreads)
+    return invalid_argument("threads must be 0 (automatic) or 1.." + std::to_string(kMaxSessionThreads) + ", got " +
+                            std::to_string(options.threads));
   const fb::Model& g = model.graph();
   if (g.inputs()->size() != 1) return unsupported("the model has " + std::to_string(g.inputs()->size()) + " inputs; sessions take exactly one");
   std::vector<int> wanted;
@@ -51,11 +62,11 @@ Status Session::create(const Model& model, const SessionOptions& options, std::u
 
   std::unique_ptr<Session> s(new Session());
   s->model_ = &model;
-  s->threads_ = options.threads;
+  s->threads_ = effective_threads(options.threads);
   s->profile_ = options.profile;
-  if (options.threads > 1) {
-    s->threadpool_ = pthreadpool_create(static_cast<size_t>(options.threads));
-    if (!s->threadpool_) return internal_error("cannot create a thread pool of " + std::to_string(options.threads));
+  if (s->threads_ > 1) {
+    s->threadpool_ = pthreadpool_create(static_cast<size_t>(s->threads_));
+    if (!s->threadpool_) return internal_error("cannot create a thread pool of " + std::to_string(s->threads_));
   }
 
   const ArenaPlan plan = plan_arena(g, wanted);
@@ -119,6 +130,7 @@ int Session::find_output(const std::string& name) const {
 }
 
 std::vector<OpTiming> Session::profile() const {
+  if (!profile_) return {};  // nothing was timed: no all-zero table
   std::map<int, OpTiming> by_type;
   for (size_t i = 0; i < ops_.size(); ++i) {
     OpTiming& t = by_type[op_type_[i]];

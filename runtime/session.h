@@ -21,8 +21,12 @@ namespace egp {
 
 class PreparedOp;
 
+inline constexpr int kMaxSessionThreads = 64;
+
 struct SessionOptions {
-  int threads = 1;                   // 1 = run on the caller's thread
+  // 1 = run on the caller's thread; 0 = one per available core (core_count.h). More threads
+  // than available cores are capped at that count.
+  int threads = 1;
   std::vector<std::string> outputs;  // graph outputs to compute; empty = all
   bool profile = false;              // record the time of every op
 };
@@ -40,6 +44,9 @@ struct OpTiming {
   double total_ms = 0;
   uint64_t calls = 0;
 };
+
+// The pool size a request for `requested` threads gets (see SessionOptions::threads).
+int effective_threads(int requested);
 
 class Session {
  public:
@@ -64,8 +71,9 @@ class Session {
   size_t arena_bytes() const { return arena_bytes_; }
   size_t packed_weight_bytes() const { return packed_weight_bytes_; }
   size_t enabled_op_count() const { return ops_.size(); }
+  // The threads it runs on: SessionOptions::threads after effective_threads().
   int threads() const { return threads_; }
-  // Per op type, summed over runs since create (only with SessionOptions::profile).
+  // Per op type, summed over runs since create; empty unless SessionOptions::profile.
   std::vector<OpTiming> profile() const;
 
  private:

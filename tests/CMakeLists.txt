@@ -14,6 +14,31 @@ function(egp_add_test_binary name)
   doctest_discover_tests(${name} PROPERTIES ENVIRONMENT "${EGP_TEST_ENV}")
 endfunction()
 
+# egp_add_cli_test(NAME n EXIT code MATCH regex [SECONDS s] [ENVIRONMENT k=v...] [FIXTURES f...]
+#                  COMMAND <egopose arguments...>)
+# Runs the egopose CLI (under the cross emulator, if any) and checks its exit code and that its
+# output matches the regex (support/expect_exit.cmake): every CLI test checks both. SECONDS
+# bounds the run (default 10) so a hang fails. The regex may not hold ';' (CMake would split it).
+function(egp_add_cli_test)
+  cmake_parse_arguments(PARSE_ARGV 0 arg "" "NAME;EXIT;MATCH;SECONDS" "ENVIRONMENT;FIXTURES;COMMAND")
+  if(NOT arg_NAME OR "${arg_EXIT}" STREQUAL "" OR NOT arg_MATCH OR NOT arg_COMMAND)
+    message(FATAL_ERROR "egp_add_cli_test needs NAME, EXIT, MATCH and COMMAND")
+  endif()
+  if(NOT arg_SECONDS)
+    set(arg_SECONDS 10)
+  endif()
+  add_test(NAME ${arg_NAME}
+           COMMAND ${CMAKE_COMMAND} -DEXPECT_EXIT=${arg_EXIT} "-DEXPECT_MATCH=${arg_MATCH}" -DEXPECT_SECONDS=${arg_SECONDS}
+                   -P ${PROJECT_SOURCE_DIR}/tests/support/expect_exit.cmake --
+                   ${CMAKE_CROSSCOMPILING_EMULATOR} $<TARGET_FILE:egopose> ${arg_COMMAND})
+  if(arg_FIXTURES)
+    set_tests_properties(${arg_NAME} PROPERTIES FIXTURES_REQUIRED "${arg_FIXTURES}")
+  endif()
+  if(arg_ENVIRONMENT)
+    set_tests_properties(${arg_NAME} PROPERTIES ENVIRONMENT "${arg_ENVIRONMENT}")
+  endif()
+endfunction()
+
 add_subdirectory(runtime)
 add_subdirectory(platform)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/kernels/CMakeLists.txt)

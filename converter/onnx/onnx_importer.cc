@@ -1,13 +1,12 @@
 #include "converter/onnx/onnx_importer.h"
 
 #include <cstring>
-#include <fstream>
-#include <iterator>
 #include <unordered_map>
 #include <utility>
 
 #include "converter/onnx/shape_inference.h"
 #include "onnx/onnx_pb.h"
+#include "runtime/read_file.h"
 
 namespace egp::convert {
 namespace {
@@ -15,11 +14,13 @@ namespace {
 constexpr int64_t kMinOpset = 9;
 constexpr int64_t kMaxOpset = 17;
 
+// protobuf cannot parse a message above 2 GiB, so a larger file is refused before it is read.
+constexpr size_t kMaxOnnxFileBytes = (size_t{1} << 31) - 1;
+
 Status read_file(const std::string& path, std::string* bytes) {
-  std::ifstream file(path, std::ios::binary);
-  if (!file) return io_error("cannot open '" + path + "'");
-  bytes->assign(std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>());
-  if (file.bad()) return io_error("cannot read '" + path + "'");
+  std::vector<uint8_t> data;
+  EGP_RETURN_IF_ERROR(read_regular_file(path, kMaxOnnxFileBytes, "ONNX file", &data));
+  bytes->assign(data.begin(), data.end());
   return Status::ok_status();
 }
 

@@ -1,5 +1,7 @@
 // The C ABI (platform/egopose.h) over AsyncPoseEngine. Every entry point catches everything:
 // no exception crosses the boundary.
+#include <algorithm>
+#include <cstddef>
 #include <cstring>
 #include <exception>
 #include <mutex>
@@ -63,36 +65,53 @@ egopose_status_t guarded(egopose_engine_t* e, const char* function, Body body) {
   }
 }
 
-// Reads a caller's struct of possibly different size into a defaulted local copy.
+// Version-1 size of each struct: the end of its last version-1 field. Fields are only ever
+// appended, so these stay fixed while sizeof grows; a caller built against version 1 passes at
+// least this much (its sizeof may add tail padding).
+template <typename T>
+constexpr size_t kVersion1Size = 0;
+template <>
+constexpr size_t kVersion1Size<egopose_frame_t> = offsetof(egopose_frame_t, timestamp_ns) + sizeof(int64_t);
+template <>
+constexpr size_t kVersion1Size<egopose_camera_t> = offsetof(egopose_camera_t, tz_scale) + sizeof(double);
+template <>
+constexpr size_t kVersion1Size<egopose_options_t> = offsetof(egopose_options_t, filter_d_cutoff) + sizeof(double);
+template <>
+constexpr size_t kVersion1Size<egopose_result_t> = offsetof(egopose_result_t, message) + 24;
+template <>
+constexpr size_t kVersion1Size<egopose_stats_t> = offsetof(egopose_stats_t, failed) + sizeof(uint64_t);
+
+// Reads a caller's struct of any size >= version 1 into a defaulted local copy: the fields both
+// know are copied, newer local fields keep their defaults, unknown caller fields are ignored.
 template <typename T>
 bool read_struct(const T* in, T* local) {
-  if (in->struct_size < sizeof(T)) return false;  // version 1 is the oldest
+  if (in->struct_size < kVersion1Size<T>) return false;
   const uint32_t keep = local->struct_size;
-  std::memcpy(local, in, sizeof(T));
+  std::memcpy(local, in, std::min<size_t>(in->struct_size, sizeof(T)));
   local->struct_size = keep;
   return true;
 }
 
-// Writes a full local struct into the caller's, at most out->struct_size bytes.
+// Writes a local struct into the caller's, at most out->struct_size bytes.
 template <typename T>
 bool write_struct(const T& local, T* out) {
   const uint32_t size = out->struct_size;
-  if (size < sizeof(T)) return false;
-  std::memcpy(out, &local, sizeof(T));
+  if (size < kVersion1Size<T>) return false;
+  std::memcpy(out, &local, std::min<size_t>(size, sizeof(T)));
   out->struct_size = size;
   return true;
 }
 
 std::string struct_error(const char* name, uint32_t got, size_t need) {
   return std::string(name) + ".struct_size is " + std::to_string(got) + ", at least " + std::to_string(need) +
-         " (sizeof in EGOPOSE_API_VERSION 1) is needed; use the *_init functions";
+         " (its size in EGOPOSE_API_VERSION 1) is needed; use the *_init functions";
 }
 
 egopose_status_t options_from_c(egopose_engine_t* e, const egopose_options_t* in, egp::EngineOptions* out) {
   egopose_options_t o;
   egopose_options_init(&o);
   if (in && !read_struct(in, &o))
-    return fail(e, EGOPOSE_STATUS_INVALID_ARGUMENT, struct_error("egopose_options_t", in->struct_size, sizeof o));
+    return fail(e, EGOPOSE_STATUS_INVALID_ARGUMENT, struct_error("egopose_options_t", in->struct_size, kVersion1Size<egopose_options_t>));
   egp::EngineOptions x;
   x.threads = o.threads;
   x.post.score_threshold = o.score_threshold;
@@ -124,7 +143,7 @@ egopose_status_t frame_from_c(egopose_engine_t* e, const egopose_frame_t* in, eg
   egopose_frame_t f;
   egopose_frame_init(&f);
   if (!read_struct(in, &f))
-    return fail(e, EGOPOSE_STATUS_INVALID_ARGUMENT, struct_error("egopose_frame_t", in->struct_size, sizeof f));
+    return fail(e, EGOPOSE_STATUS_INVALID_ARGUMENT, struct_error("egopose_frame_t", in->struct_size, kVersion1Size<egopose_frame_t>));
   if (f.format < EGOPOSE_FORMAT_NV12 || f.format > EGOPOSE_FORMAT_RGB8)
     return fail(e, EGOPOSE_STATUS_INVALID_ARGUMENT, "frame: unknown format " + std::to_string(f.format));
   egp::Frame x;
@@ -172,7 +191,7 @@ egopose_status_t deliver(egopose_engine_t* e, const egp::PoseResult& r, egopose_
   egopose_result_t local;
   result_to_c(r, &local);
   if (!write_struct(local, out))
-    return fail(e, EGOPOSE_STATUS_INVALID_ARGUMENT, struct_error("egopose_result_t", out->struct_size, sizeof local));
+    return fail(e, EGOPOSE_STATUS_INVALID_ARGUMENT, struct_error("egopose_result_t", out->struct_size, kVersion1Size<egopose_result_t>));
   return EGOPOSE_STATUS_OK;
 }
 
@@ -363,7 +382,7 @@ egopose_status_t egopose_engine_get_options(egopose_engine_t* e, egopose_options
     o.filter_d_cutoff = x.filter.d_cutoff;
     if (!write_struct(o, options_out))
       return fail(e, EGOPOSE_STATUS_INVALID_ARGUMENT,
-                  struct_error("egopose_options_t", options_out->struct_size, sizeof o));
+                  struct_error("egopose_options_t", options_out->struct_size, kVersion1Size<egopose_options_t>));
     return EGOPOSE_STATUS_OK;
   });
 }
@@ -376,7 +395,7 @@ egopose_status_t egopose_engine_set_camera(egopose_engine_t* e, const egopose_ca
     std::memset(&c, 0, sizeof c);
     c.struct_size = sizeof c;
     if (!read_struct(camera, &c))
-      return fail(e, EGOPOSE_STATUS_INVALID_ARGUMENT, struct_error("egopose_camera_t", camera->struct_size, sizeof c));
+      return fail(e, EGOPOSE_STATUS_INVALID_ARGUMENT, struct_error("egopose_camera_t", camera->struct_size, kVersion1Size<egopose_camera_t>));
     egp::CameraIntrinsics x;
     x.fx = c.fx;
     x.fy = c.fy;
@@ -421,9 +440,9 @@ egopose_status_t egopose_engine_estimate(egopose_engine_t* e, const egopose_fram
   if (!e) return EGOPOSE_STATUS_INVALID_ARGUMENT;
   return guarded(e, "egopose_engine_estimate", [&]() -> egopose_status_t {
     if (!result_out) return fail(e, EGOPOSE_STATUS_INVALID_ARGUMENT, "estimate: result_out is null");
-    if (result_out->struct_size < sizeof(egopose_result_t))
+    if (result_out->struct_size < kVersion1Size<egopose_result_t>)
       return fail(e, EGOPOSE_STATUS_INVALID_ARGUMENT,
-                  struct_error("egopose_result_t", result_out->struct_size, sizeof(egopose_result_t)));
+                  struct_error("egopose_result_t", result_out->struct_size, kVersion1Size<egopose_result_t>));
     egp::Frame f;
     const egopose_status_t fc = frame_from_c(e, frame, &f);
     if (fc != EGOPOSE_STATUS_OK) return fc;
@@ -483,14 +502,14 @@ egopose_status_t egopose_engine_stats(egopose_engine_t* e, egopose_stats_t* stat
     o.dropped = s.dropped;
     o.failed = s.failed;
     if (!write_struct(o, stats_out))
-      return fail(e, EGOPOSE_STATUS_INVALID_ARGUMENT, struct_error("egopose_stats_t", stats_out->struct_size, sizeof o));
+      return fail(e, EGOPOSE_STATUS_INVALID_ARGUMENT, struct_error("egopose_stats_t", stats_out->struct_size, kVersion1Size<egopose_stats_t>));
     return EGOPOSE_STATUS_OK;
   });
 }
 
 egopose_status_t egopose_pose_message(const egopose_result_t* result, uint8_t message_out[24]) {
   if (!result || !message_out) return EGOPOSE_STATUS_INVALID_ARGUMENT;
-  if (result->struct_size < sizeof(egopose_result_t)) return EGOPOSE_STATUS_INVALID_ARGUMENT;
+  if (result->struct_size < kVersion1Size<egopose_result_t>) return EGOPOSE_STATUS_INVALID_ARGUMENT;
   egp::PoseResult r;
   r.detected = result->detected != 0;
   for (int i = 0; i < 3; ++i) {

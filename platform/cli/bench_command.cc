@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "kernels/isa.h"
+#include "kernels/kernel_table.h"
 #include "platform/cli/cli_args.h"
 #include "platform/cli/commands.h"
 #include "platform/process_stats.h"
@@ -18,6 +19,9 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double ms_since(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
 
+// The kernels the session runs: the detected ISA unless EGP_FORCE_ISA picked another.
+const char* isa_in_use() { return kernels::isa_name(kernels::best_kernel_table().isa); }
+
 struct BenchResult {
   double load_ms = 0, prepare_ms = 0, first_ms = 0, median_ms = 0, min_ms = 0;
   size_t peak_rss = 0, arena = 0, packed = 0;
@@ -25,8 +29,7 @@ struct BenchResult {
 };
 
 void print_text(const std::string& path, const BenchResult& r, const Session& s, bool profile) {
-  std::printf("model %s: %zu ops, isa %s, %d thread(s)\n", path.c_str(), s.enabled_op_count(),
-              kernels::isa_name(kernels::detect_best_isa()), r.threads);
+  std::printf("model %s: %zu ops, isa %s, %d thread(s)\n", path.c_str(), s.enabled_op_count(), isa_in_use(), r.threads);
   std::printf("load %.2f ms  prepare %.2f ms  first run %.2f ms\n", r.load_ms, r.prepare_ms, r.first_ms);
   std::printf("median %.3f ms  min %.3f ms  over %d runs\n", r.median_ms, r.min_ms, r.runs);
   std::printf("arena %.2f MB  packed weights %.2f MB  peak RSS %.2f MB\n", r.arena / 1e6, r.packed / 1e6, r.peak_rss / 1e6);
@@ -41,14 +44,14 @@ void print_text(const std::string& path, const BenchResult& r, const Session& s,
     std::printf("%-20s %10.3f %8.0f %6.1f%%\n", t.type.c_str(), t.total_ms / runs, t.calls / runs, 100 * t.total_ms / total);
 }
 
-void print_json(const BenchResult& r, const Session& s) {
+void print_json(const BenchResult& r, const Session& s, bool profile) {
   std::printf("{\"threads\": %d, \"runs\": %d, \"load_ms\": %.3f, \"prepare_ms\": %.3f, \"first_run_ms\": %.3f, "
               "\"median_ms\": %.4f, \"min_ms\": %.4f, \"peak_rss_bytes\": %zu, \"arena_bytes\": %zu, "
               "\"packed_weight_bytes\": %zu, \"ops\": %zu, \"isa\": \"%s\"",
               r.threads, r.runs, r.load_ms, r.prepare_ms, r.first_ms, r.median_ms, r.min_ms, r.peak_rss, r.arena,
-              r.packed, s.enabled_op_count(), kernels::isa_name(kernels::detect_best_isa()));
+              r.packed, s.enabled_op_count(), isa_in_use());
   std::vector<OpTiming> p = s.profile();
-  if (!p.empty() && p[0].calls) {
+  if (profile && !p.empty()) {
     std::printf(", \"profile_ms_per_run\": {");
     for (size_t i = 0; i < p.size(); ++i) std::printf("%s\"%s\": %.4f", i ? ", " : "", p[i].type.c_str(), p[i].total_ms / (r.runs + 1));
     std::printf("}");
@@ -62,11 +65,11 @@ int bench_command(int argc, char** argv) {
   Args args;
   Status st = Args::parse(argc, argv, {"threads", "runs"}, {"json", "profile"}, &args);
   BenchResult r;
-  if (st.ok()) st = args.get_int("threads", 1, 1, 64, &r.threads);
+  if (st.ok()) st = args.get_int("threads", 0, 0, kMaxSessionThreads, &r.threads);
   if (st.ok()) st = args.get_int("runs", 20, 1, 100000, &r.runs);
   if (st.ok() && args.positional().size() != 1)
     st = invalid_argument("usage: egopose bench MODEL.egp [--threads N] [--runs R] [--json] [--profile]");
-  if (!st.ok()) return report_failure("bench", st.to_string().c_str());
+  if (!st.ok()) return report_usage_error("bench", st.to_string().c_str());
 
   const std::string path = args.positional()[0];
   std::unique_ptr<Model> model;
@@ -82,6 +85,7 @@ int bench_command(int argc, char** argv) {
   st = Session::create(*model, options, &session);
   r.prepare_ms = ms_since(t);
   if (!st.ok()) return report_failure("bench", st.to_string().c_str());
+  r.threads = session->threads();
 
   // A fixed, image-like input: values in the normalized range of a real frame.
   std::mt19937 rng(1234);
@@ -106,7 +110,7 @@ int bench_command(int argc, char** argv) {
   r.arena = session->arena_bytes();
   r.packed = session->packed_weight_bytes();
   if (args.has("json")) {
-    print_json(r, *session);
+    print_json(r, *session, options.profile);
   } else {
     print_text(path, r, *session, options.profile);
   }

@@ -127,7 +127,7 @@ int run_sync(PoseEngine& engine, int frames) {
     const auto t0 = Clock::now();
     const Status st = engine.estimate(frame, &r);
     busy_ms += std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-    if (!st.ok()) return report_failure("demo", st.to_string().c_str());
+    if (!st.ok()) return report_usage_error("demo", st.to_string().c_str());
     print_frame(f, r);
     pre.push_back(r.timing.pre_ms);
     inference.push_back(r.timing.inference_ms);
@@ -157,7 +157,7 @@ int run_async(std::unique_ptr<PoseEngine> engine, int frames) {
     const Frame& frame = seq.frame(f);  // generated off the clock: the camera delivers it
     std::this_thread::sleep_until(start + std::chrono::microseconds(static_cast<int64_t>(f * 1e6 / kFps)));
     const Status st = async.submit(frame);
-    if (!st.ok()) return report_failure("demo", st.to_string().c_str());
+    if (!st.ok()) return report_usage_error("demo", st.to_string().c_str());
     PoseResult r;
     if (async.latest_result(&r) && r.frame_id != last_printed) {
       last_printed = r.frame_id;
@@ -189,9 +189,9 @@ int demo_command(int argc, char** argv) {
   Status st = Args::parse(argc, argv, {"model-dir", "frames", "threads"}, {"async"}, &args);
   int frames = 30, threads = 1;
   if (st.ok()) st = args.get_int("frames", 30, 1, 100000, &frames);
-  if (st.ok()) st = args.get_int("threads", 1, 1, 64, &threads);
+  if (st.ok()) st = args.get_int("threads", 0, 0, kMaxSessionThreads, &threads);
   if (st.ok() && !args.positional().empty()) st = invalid_argument("usage: egopose demo [--model-dir D] [--threads N] [--frames F] [--async]");
-  if (!st.ok()) return report_failure("demo", st.to_string().c_str());
+  if (!st.ok()) return report_usage_error("demo", st.to_string().c_str());
   const std::string model_path = args.get("model-dir", EGP_DEFAULT_MODEL_DIR) + "/egopose_default.egp";
 
   EngineOptions options;
@@ -205,7 +205,7 @@ int demo_command(int argc, char** argv) {
   }
   const CropRect crop = engine->base_crop(kWidth, kHeight);
   std::printf("egopose demo: %s (%dx%d input, %zu anchors), %d thread(s), %d generated %dx%d NV12 frames%s\n",
-              model_path.c_str(), engine->input_size(), engine->input_size(), engine->anchor_count(), threads, frames,
+              model_path.c_str(), engine->input_size(), engine->input_size(), engine->anchor_count(), effective_threads(threads), frames,
               kWidth, kHeight, args.has("async") ? ", async at 30 fps" : "");
   std::printf("camera: HoloLens 2 PV intrinsics; crop %d px (focal-matched), tracking on, consistent decoding\n", crop.size);
   std::printf("(poses are meaningful only with trained weights; tools/make_default_model.sh bundles the seeded stand-in)\n");

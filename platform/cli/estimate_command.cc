@@ -8,14 +8,13 @@
 // --original it is the 6-vector the original decoding uses verbatim.
 #include <cmath>
 #include <cstdio>
-#include <fstream>
-#include <iterator>
 #include <string>
 #include <vector>
 
 #include "platform/cli/cli_args.h"
 #include "platform/cli/commands.h"
 #include "platform/engine/pose_engine.h"
+#include "runtime/read_file.h"
 
 namespace egp::cli {
 namespace {
@@ -23,13 +22,6 @@ namespace {
 constexpr const char* kUsage =
     "usage: egopose estimate MODEL.egp --frame FILE --format nv12|i420|bgra|bgr|rgb --width W --height H "
     "[--stride S] [--camera FILE] [--original] [--crop N] [--json] [--threads N]";
-
-Status read_all(const std::string& path, std::vector<uint8_t>* out) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) return io_error("cannot open frame file '" + path + "'");
-  out->assign(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
-  return Status();
-}
 
 std::string num(double v) {
   if (!std::isfinite(v)) return "null";
@@ -97,23 +89,26 @@ int estimate_command(int argc, char** argv) {
   if (st.ok()) st = args.get_int("width", 0, 1, kMaxFrameSide, &width);
   if (st.ok()) st = args.get_int("height", 0, 1, kMaxFrameSide, &height);
   if (st.ok()) st = args.get_int("stride", 0, 0, 4 * kMaxFrameSide, &stride);
-  if (st.ok()) st = args.get_int("threads", 1, 1, 64, &threads);
+  if (st.ok()) st = args.get_int("threads", 0, 0, kMaxSessionThreads, &threads);
   if (st.ok()) st = args.get_int("crop", 0, 0, kMaxFrameSide, &crop);
   PixelFormat format = PixelFormat::kNv12;
   if (st.ok() && !parse_pixel_format(args.get("format"), &format))
     st = invalid_argument("--format must be nv12, i420, bgra, bgr or rgb, got '" + args.get("format") + "'");
-  if (!st.ok()) return report_failure("estimate", st.to_string().c_str());
+  if (!st.ok()) return report_usage_error("estimate", st.to_string().c_str());
 
   // The frame file must be exactly the size its format, dimensions and stride describe.
   std::vector<uint8_t> pixels;
   size_t need = 0;
   st = contiguous_frame_bytes(format, width, height, stride, &need);
-  if (st.ok()) st = read_all(args.get("frame"), &pixels);
+  // Never more than the frame needs (+1 to see "too long"): /dev/zero or a huge file cannot exhaust memory.
+  if (st.ok()) st = read_regular_file(args.get("frame"), need, "frame file", &pixels);
+  const std::string layout = "a " + std::to_string(width) + "x" + std::to_string(height) + " " +
+                             pixel_format_name(format) + " frame" +
+                             (stride ? " with stride " + std::to_string(stride) : std::string()) + " has " +
+                             std::to_string(need);
+  if (st.code() == StatusCode::kInvalidArgument) st = invalid_argument(st.message() + "; " + layout);
   if (st.ok() && pixels.size() != need)
-    st = invalid_argument(args.get("frame") + " has " + std::to_string(pixels.size()) + " bytes; a " +
-                          std::to_string(width) + "x" + std::to_string(height) + " " + pixel_format_name(format) +
-                          " frame" + (stride ? " with stride " + std::to_string(stride) : std::string()) + " has " +
-                          std::to_string(need));
+    st = invalid_argument("frame file '" + args.get("frame") + "' has " + std::to_string(pixels.size()) + " bytes; " + layout);
   Frame frame;
   if (st.ok()) st = make_frame(format, width, height, stride, pixels.data(), pixels.size(), &frame);
 

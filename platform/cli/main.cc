@@ -14,14 +14,17 @@ void print_usage() {
       "usage: egopose <command> [arguments]\n"
       "  convert MODEL.onnx -o MODEL.egp [--dump]     ONNX export -> .egp graph (workstation)\n"
       "  run MODEL.egp --input X.npy --output-dir D [--threads N]\n"
-      "                                               write D/<output>.npy for every output\n"
+      "                                               write D/<output>.npy for every output;\n"
+      "                                               X must be finite (NaN/Inf is an error)\n"
       "  bench MODEL.egp [--threads N] [--runs R] [--json] [--profile]\n"
       "                                               load/prepare/latency/peak RSS\n"
       "  estimate MODEL.egp --frame FILE --format nv12|i420|bgra|bgr|rgb --width W --height H\n"
       "           [--stride S] [--camera FILE] [--original] [--crop N] [--json] [--threads N]\n"
       "                                               one camera frame -> drill pose + hand joints\n"
       "  demo [--model-dir D] [--threads N] [--frames F] [--async]\n"
-      "                                               the bundled model on a generated camera sequence\n");
+      "                                               the bundled model on a generated camera sequence\n"
+      "  --threads N: default (0) one per available core; more than that are capped at it\n"
+      "  exit codes: 0 ok, 1 error (the message names the file or value), 2 wrong command line\n");
 }
 
 }  // namespace

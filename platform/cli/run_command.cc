@@ -1,4 +1,6 @@
 // egopose run MODEL.egp --input X.npy --output-dir D [--threads N]
+// The input must be finite: NaN or Inf anywhere in it is an error (exit 1), not propagated.
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <vector>
@@ -16,6 +18,12 @@ namespace {
 Status load_input(const std::string& path, const TensorView& input) {
   NpyArray a;
   EGP_RETURN_IF_ERROR(read_npy(path, &a));
+  // Rejected, not propagated: a camera frame is never NaN or Inf, so such an input is a mistake
+  // upstream, and outputs computed from it would only hide that.
+  for (size_t i = 0; i < a.data.size(); ++i)
+    if (!std::isfinite(a.data[i]))
+      return invalid_argument(path + ": element " + std::to_string(i) + " is " + std::to_string(a.data[i]) +
+                              "; egopose run takes finite inputs only (NaN and Inf are rejected)");
   const auto& s = input.shape;  // [1,H,W,C]
   if (a.shape == std::vector<int64_t>{1, s[3], s[1], s[2]}) {
     nchw_to_nhwc(a.data.data(), static_cast<size_t>(s[3]), static_cast<size_t>(s[1]), static_cast<size_t>(s[2]), input.data);
@@ -49,16 +57,22 @@ int report_failure(const char* command, const char* message) {
   return 1;
 }
 
+int report_usage_error(const char* command, const char* message) {
+  report_failure(command, message);
+  return 2;
+}
+
 int run_command(int argc, char** argv) {
   Args args;
   Status st = Args::parse(argc, argv, {"input", "output-dir", "threads"}, {}, &args);
   int threads = 1;
-  if (st.ok()) st = args.get_int("threads", 1, 1, 64, &threads);
+  if (st.ok()) st = args.get_int("threads", 0, 0, kMaxSessionThreads, &threads);
   if (st.ok() && (args.positional().size() != 1 || !args.has("input") || !args.has("output-dir")))
     st = invalid_argument("usage: egopose run MODEL.egp --input X.npy --output-dir D [--threads N]");
+  if (!st.ok()) return report_usage_error("run", st.to_string().c_str());
   std::unique_ptr<Model> model;
   std::unique_ptr<Session> session;
-  if (st.ok()) st = Model::load_file(args.positional()[0], &model);
+  st = Model::load_file(args.positional()[0], &model);
   SessionOptions options;
   options.threads = threads;
   if (st.ok()) st = Session::create(*model, options, &session);

@@ -93,7 +93,7 @@ void AsyncPoseEngine::worker_loop() {
     PoseResult result;
     Status st;
     {
-      std::lock_guard<std::mutex> lock(engine_mutex_);
+      std::lock_guard<TicketMutex> lock(engine_mutex_);
       st = engine_->estimate(slot.frame, &result);
     }
     result.frame_id = slot.frame_id;
@@ -159,37 +159,37 @@ Status AsyncPoseEngine::last_error() const {
 
 Status AsyncPoseEngine::estimate(const Frame& frame, PoseResult* out) {
   if (!engine_) return invalid_argument("the async engine has no engine");
-  std::lock_guard<std::mutex> lock(engine_mutex_);
+  std::lock_guard<TicketMutex> lock(engine_mutex_);
   return engine_->estimate(frame, out);
 }
 
 Status AsyncPoseEngine::set_options(const EngineOptions& options) {
   if (!engine_) return invalid_argument("the async engine has no engine");
-  std::lock_guard<std::mutex> lock(engine_mutex_);
+  std::lock_guard<TicketMutex> lock(engine_mutex_);
   return engine_->set_options(options);
 }
 
 Status AsyncPoseEngine::set_camera(const CameraIntrinsics& camera) {
   if (!engine_) return invalid_argument("the async engine has no engine");
-  std::lock_guard<std::mutex> lock(engine_mutex_);
+  std::lock_guard<TicketMutex> lock(engine_mutex_);
   return engine_->set_camera(camera);
 }
 
 Status AsyncPoseEngine::set_original_camera(const CameraParams& params) {
   if (!engine_) return invalid_argument("the async engine has no engine");
-  std::lock_guard<std::mutex> lock(engine_mutex_);
+  std::lock_guard<TicketMutex> lock(engine_mutex_);
   return engine_->set_original_camera(params);
 }
 
 void AsyncPoseEngine::reset() {
   if (!engine_) return;
-  std::lock_guard<std::mutex> lock(engine_mutex_);
+  std::lock_guard<TicketMutex> lock(engine_mutex_);
   engine_->reset();
 }
 
 EngineOptions AsyncPoseEngine::options() const {
   if (!engine_) return EngineOptions();
-  std::lock_guard<std::mutex> lock(engine_mutex_);
+  std::lock_guard<TicketMutex> lock(engine_mutex_);
   return engine_->options();
 }
 

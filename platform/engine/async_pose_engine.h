@@ -11,7 +11,8 @@
 //
 // Thread-safety: submit() is for one producer thread at a time (a second concurrent caller gets
 // an error, it is not queued). Everything else may be called from any thread. estimate() and the
-// set_*() calls share the engine with the worker: they wait for the frame in progress, if any.
+// set_*() calls share the engine with the worker: they wait for the frame in progress, if any,
+// and for calls that came before them, never for frames the worker starts after they arrive.
 #pragma once
 
 #include <atomic>
@@ -23,6 +24,7 @@
 #include <vector>
 
 #include "platform/engine/pose_engine.h"
+#include "platform/engine/ticket_mutex.h"
 
 namespace egp {
 
@@ -74,7 +76,9 @@ class AsyncPoseEngine {
 
   std::unique_ptr<PoseEngine> engine_;
   const int input_size_;
-  mutable std::mutex engine_mutex_;  // the engine: held by the worker per frame, by estimate/set_*
+  // The engine: held by the worker per frame, by estimate/set_*; served in arrival order, so a
+  // call waits for the frame in progress (and the calls queued before it), not for later frames.
+  mutable TicketMutex engine_mutex_;
 
   Slot slots_[3];
   int producer_slot_ = 0;  // owned by the producer (outside the lock)

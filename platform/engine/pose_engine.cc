@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <limits>
 
 namespace egp {
 namespace {
@@ -18,13 +20,30 @@ std::string shape_string(const std::vector<int64_t>& shape) {
   return s + ")";
 }
 
+// Every value survives the float32 of the 24-byte message and the C API (no inf after the cast).
+bool finite_as_float(double v) { return std::isfinite(v) && std::fabs(v) <= std::numeric_limits<float>::max(); }
+
+// A detection with a non-finite pose, box or hand (from extreme outputs or intrinsics) is never
+// reported: it is dropped as if it had not passed the threshold.
+bool is_reportable(const Detection& d) {
+  for (int i = 0; i < 3; ++i)
+    if (!finite_as_float(d.rotation[i]) || !finite_as_float(d.translation[i])) return false;
+  for (float b : d.box)
+    if (!std::isfinite(b)) return false;
+  for (float h : d.hand)
+    if (!std::isfinite(h)) return false;
+  return d.rotation_matrix.allFinite();
+}
+
 }  // namespace
 
 const char* const kPoseHeadNames[kPoseHeadCount] = {"regression", "classification", "rotation", "translation_raw", "hand"};
 const int kPoseHeadWidths[kPoseHeadCount] = {4, 1, 3, 3, kHandValues};
 
 Status check_engine_options(const EngineOptions& o) {
-  if (o.threads < 1 || o.threads > 64) return invalid_argument("threads must be 1..64, got " + std::to_string(o.threads));
+  if (o.threads < 0 || o.threads > kMaxSessionThreads)
+    return invalid_argument("threads must be 0 (one per available core) or 1.." + std::to_string(kMaxSessionThreads) +
+                            ", got " + std::to_string(o.threads));
   EGP_RETURN_IF_ERROR(check_post_options(o.post));
   if (o.crop_size < 0 || o.crop_size > kMaxFrameSide)
     return invalid_argument("crop size must be 0 (automatic) or 1.." + std::to_string(kMaxFrameSide) + ", got " +
@@ -185,6 +204,8 @@ Status PoseEngine::estimate(const Frame& frame, PoseResult* out) {
   const DecodeParams params =
       make_decode_params(options_.post.mode, camera, original_, crop.x, crop.y, crop.size, input_size_);
   EGP_RETURN_IF_ERROR(decoder_->decode(raw_, params, &detections_));
+  detections_.erase(std::remove_if(detections_.begin(), detections_.end(), [](const Detection& d) { return !is_reportable(d); }),
+                    detections_.end());
   PoseResult r;
   r.crop = crop;
   r.frame_id = ++frames_;

@@ -27,7 +27,7 @@
 namespace egp {
 
 struct EngineOptions {
-  int threads = 1;           // session threads; fixed at create
+  int threads = 0;           // session threads, 0 = one per available core; fixed at create
   PostOptions post;          // threshold, NMS, decode mode
   int crop_size = 0;         // square crop side in frame pixels; 0 = automatic (see base_crop)
   TrackingOptions tracking;  // crop follows the drill (on by default)

@@ -1,6 +1,8 @@
 #include "platform/engine/pose_result.h"
 
+#include <cmath>
 #include <cstring>
+#include <limits>
 
 namespace egp {
 namespace {
@@ -27,6 +29,10 @@ float get_f32_le(const uint8_t* in) {
 std::array<uint8_t, kPoseMessageBytes> encode_pose_message(const PoseResult& r) {
   std::array<uint8_t, kPoseMessageBytes> bytes{};
   if (!r.detected) return bytes;
+  // A receiver cannot tell an inf or NaN pose from a real one: such a pose is sent as "nothing".
+  for (int i = 0; i < 3; ++i)
+    for (double v : {r.rotation[i], r.translation[i]})
+      if (!std::isfinite(v) || std::fabs(v) > std::numeric_limits<float>::max()) return bytes;
   for (int i = 0; i < 3; ++i) put_f32_le(static_cast<float>(r.rotation[i]), &bytes[4 * i]);
   for (int i = 0; i < 3; ++i) put_f32_le(static_cast<float>(r.translation[i]), &bytes[12 + 4 * i]);
   return bytes;

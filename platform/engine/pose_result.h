@@ -36,7 +36,7 @@ struct PoseResult {
 constexpr size_t kPoseMessageBytes = 24;
 
 // The original's data-channel payload: 6 little-endian IEEE-754 float32, rx ry rz (rad) then
-// tx ty tz (m); all zeros when nothing passed the threshold. Byte order is fixed whatever the host.
+// tx ty tz (m); all zeros when nothing passed the threshold (or the pose is not finite in float32). Byte order is fixed whatever the host.
 std::array<uint8_t, kPoseMessageBytes> encode_pose_message(const PoseResult& result);
 // The inverse, for receivers and tests: rotation then translation.
 void decode_pose_message(const uint8_t bytes[kPoseMessageBytes], float values_out[6]);

@@ -3,14 +3,16 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
-#include <fstream>
 #include <sstream>
 #include <vector>
+
+#include "runtime/read_file.h"
 
 namespace egp {
 namespace {
 
-bool positive_finite(double v) { return std::isfinite(v) && v > 0; }
+// A camera file is one line of at most six numbers; anything much longer is not one.
+constexpr size_t kMaxCameraFileBytes = 4096;
 
 std::string num(double v) {
   std::ostringstream s;
@@ -31,25 +33,35 @@ CameraIntrinsics hololens2_pv_camera() {
   return c;
 }
 
-Status check_camera(const CameraIntrinsics& c) {
-  if (!positive_finite(c.fx) || !positive_finite(c.fy))
-    return invalid_argument("camera: focal lengths must be finite and positive, got fx " + num(c.fx) + ", fy " + num(c.fy));
-  if (!std::isfinite(c.cx) || !std::isfinite(c.cy))
-    return invalid_argument("camera: the principal point must be finite, got (" + num(c.cx) + ", " + num(c.cy) + ")");
-  if (!positive_finite(c.tz_scale))
-    return invalid_argument("camera: tz_scale must be finite and positive, got " + num(c.tz_scale));
+namespace {
+
+// One named value against its sane range (camera.h). Non-finite values fail first, by name.
+Status check_range(const char* name, double v, double lo, double hi, const char* unit) {
+  if (!std::isfinite(v)) return invalid_argument(std::string("camera: ") + name + " is not finite");
+  if (lo > 0 && v <= 0) return invalid_argument(std::string("camera: ") + name + " must be positive, got " + num(v));
+  if (v < lo || v > hi)
+    return invalid_argument(std::string("camera: ") + name + " " + num(v) + " is outside the sane range [" + num(lo) +
+                            ", " + num(hi) + "]" + unit);
   return Status();
 }
 
+}  // namespace
+
+Status check_camera(const CameraIntrinsics& c) {
+  EGP_RETURN_IF_ERROR(check_range("focal length fx", c.fx, kMinFocalPx, kMaxFocalPx, " px"));
+  EGP_RETURN_IF_ERROR(check_range("focal length fy", c.fy, kMinFocalPx, kMaxFocalPx, " px"));
+  EGP_RETURN_IF_ERROR(check_range("cx", c.cx, -kMaxPrincipalPointPx, kMaxPrincipalPointPx, " px"));
+  EGP_RETURN_IF_ERROR(check_range("cy", c.cy, -kMaxPrincipalPointPx, kMaxPrincipalPointPx, " px"));
+  return check_range("tz_scale", c.tz_scale, kMinTzScale, kMaxTzScale, "");
+}
+
 Status check_camera_params(const CameraParams& p) {
-  const double values[6] = {p.fx, p.fy, p.px, p.py, p.tz_scale, p.image_scale};
-  static const char* const kNames[6] = {"fx", "fy", "px", "py", "tz_scale", "image_scale"};
-  for (int i = 0; i < 6; ++i) {
-    if (!std::isfinite(values[i])) return invalid_argument(std::string("camera: ") + kNames[i] + " is not finite");
-    if (i != 2 && i != 3 && values[i] <= 0)
-      return invalid_argument(std::string("camera: ") + kNames[i] + " must be positive, got " + num(values[i]));
-  }
-  return Status();
+  EGP_RETURN_IF_ERROR(check_range("focal length fx", p.fx, kMinFocalPx, kMaxFocalPx, " px"));
+  EGP_RETURN_IF_ERROR(check_range("focal length fy", p.fy, kMinFocalPx, kMaxFocalPx, " px"));
+  EGP_RETURN_IF_ERROR(check_range("px", p.px, -kMaxPrincipalPointPx, kMaxPrincipalPointPx, " px"));
+  EGP_RETURN_IF_ERROR(check_range("py", p.py, -kMaxPrincipalPointPx, kMaxPrincipalPointPx, " px"));
+  EGP_RETURN_IF_ERROR(check_range("tz_scale", p.tz_scale, kMinTzScale, kMaxTzScale, ""));
+  return check_range("image_scale", p.image_scale, kMinImageScale, kMaxImageScale, "");
 }
 
 Status parse_camera_text(const std::string& text, const std::string& where, CameraParams* out) {
@@ -96,11 +108,9 @@ Status parse_camera_text(const std::string& text, const std::string& where, Came
 }
 
 Status read_camera_file(const std::string& path, CameraParams* out) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) return io_error("cannot open camera file '" + path + "'");
-  std::ostringstream s;
-  s << f.rdbuf();
-  return parse_camera_text(s.str(), path, out);
+  std::vector<uint8_t> bytes;
+  EGP_RETURN_IF_ERROR(read_regular_file(path, kMaxCameraFileBytes, "camera file", &bytes));
+  return parse_camera_text(std::string(bytes.begin(), bytes.end()), path, out);
 }
 
 Status camera_from_params(const CameraParams& p, CameraIntrinsics* out) {

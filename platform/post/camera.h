@@ -51,6 +51,14 @@ CameraIntrinsics hololens2_pv_camera();
 constexpr int kHololens2PvWidth = 896;
 constexpr int kHololens2PvHeight = 504;
 
+// Sane ranges of the camera values: wide enough for any real camera at up to kMaxFrameSide
+// pixels, narrow enough that decoding stays finite (fx = 1e308 gave a 1-px crop and an infinite
+// translation). Values outside are errors naming the value.
+constexpr double kMinFocalPx = 10, kMaxFocalPx = 1e6;
+constexpr double kMaxPrincipalPointPx = 1e5;  // |cx|, |cy|, |px|, |py|
+constexpr double kMinTzScale = 1e-3, kMaxTzScale = 1e6;
+constexpr double kMinImageScale = 1e-3, kMaxImageScale = 1e3;
+
 Status check_camera(const CameraIntrinsics& camera);
 Status check_camera_params(const CameraParams& params);
 

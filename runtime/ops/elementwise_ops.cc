@@ -113,7 +113,7 @@ Status create_mul_op(const OpContext& ctx, std::unique_ptr<PreparedOp>* out) {
   }
   const float inf = std::numeric_limits<float>::infinity();
   xnn_operator_t op = nullptr;
-  EGP_RETURN_IF_ERROR(xnn_check(xnn_create_multiply_nd_f32(-inf, inf, 0, &op), ctx, "xnn_create_multiply_nd_f32"));
+  EGP_RETURN_IF_ERROR(xnn_check(xnn_create_multiply_nd_f32(-inf, inf, kXnnOperatorFlags, &op), ctx, "xnn_create_multiply_nd_f32"));
   XnnOperator owned(op);
   const size_t shape[1] = {tensor_elements(a)};
   EGP_RETURN_IF_ERROR(xnn_check(xnn_setup_multiply_nd_f32(op, 1, shape, 1, shape, ctx.input(0), ctx.input(1), ctx.output(),

@@ -91,7 +91,7 @@ Status create_max_pool2d_op(const OpContext& ctx, std::unique_ptr<PreparedOp>* o
                                         static_cast<uint32_t>(p->kernel_h()), static_cast<uint32_t>(p->kernel_w()),
                                         static_cast<uint32_t>(p->stride_h()), static_cast<uint32_t>(p->stride_w()), 1, 1,
                                         static_cast<size_t>(c), static_cast<size_t>(c), static_cast<size_t>(c), -inf,
-                                        inf, 0, &op),
+                                        inf, kXnnOperatorFlags, &op),
       ctx, "xnn_create_max_pooling2d_nhwc_f32"));
   XnnOperator owned(op);
   EGP_RETURN_IF_ERROR(xnn_check(xnn_setup_max_pooling2d_nhwc_f32(op, 1, static_cast<size_t>(h), static_cast<size_t>(w),

@@ -16,7 +16,7 @@ int tensor_dim(const fb::Tensor& t, int i) { return t.shape()->Get(static_cast<u
 
 void parallel_for(pthreadpool_t pool, size_t range, size_t tile, pthreadpool_task_1d_tile_1d_t fn, void* context) {
   if (range == 0) return;
-  pthreadpool_parallelize_1d_tile_1d(pool, fn, context, range, tile, /*flags=*/0);
+  pthreadpool_parallelize_1d_tile_1d(pool, fn, context, range, tile, kPoolFlags);
 }
 
 }  // namespace egp

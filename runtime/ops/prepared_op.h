@@ -41,6 +41,12 @@ struct OpContext {
 size_t tensor_elements(const fb::Tensor& t);
 int tensor_dim(const fb::Tensor& t, int i);
 
+// Every op sends the pool's workers to sleep when it ends instead of letting them spin for the
+// next op: pthreadpool spins a million pause instructions (tens of ms) first, and a spinning
+// worker without a core of its own, or on a core shared with other processes, starves the thread
+// that has the work (2 threads on a loaded 2-core machine were 10x slower than 1 thread).
+inline constexpr uint32_t kPoolFlags = PTHREADPOOL_FLAG_YIELD_WORKERS;
+
 // Runs fn(context, begin, count) over [0, range) in tiles on the pool.
 void parallel_for(pthreadpool_t pool, size_t range, size_t tile, pthreadpool_task_1d_tile_1d_t fn, void* context);
 

@@ -43,7 +43,7 @@ Status create_xnn_convolution(const OpContext& ctx, const ConvolutionSpec& s, st
           static_cast<uint32_t>(s.stride_h), static_cast<uint32_t>(s.stride_w), 1, 1, static_cast<uint32_t>(groups),
           cin / groups, cout / groups, cin, cout, ctx.model->buffer_floats(s.weights),
           s.bias >= 0 ? ctx.model->buffer_floats(s.bias) : nullptr, out_min, inf,
-          s.depthwise ? XNN_FLAG_DEPTHWISE_CONVOLUTION : 0, &op),
+          kXnnOperatorFlags | (s.depthwise ? XNN_FLAG_DEPTHWISE_CONVOLUTION : 0), &op),
       ctx, "xnn_create_convolution2d_nhwc_f32"));
   XnnOperator owned(op);
   EGP_RETURN_IF_ERROR(xnn_check(xnn_setup_convolution2d_nhwc_f32(op, 1, static_cast<size_t>(tensor_dim(in, 1)),

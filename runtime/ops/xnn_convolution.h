@@ -19,6 +19,10 @@ struct ConvolutionSpec {
   fb::Activation activation;
 };
 
+// Creation flags of every XNNPACK operator: its runs pass PTHREADPOOL_FLAG_YIELD_WORKERS to the
+// pool, as our own ops do (kPoolFlags).
+inline constexpr uint32_t kXnnOperatorFlags = XNN_FLAG_YIELD_WORKERS;
+
 Status create_xnn_convolution(const OpContext& ctx, const ConvolutionSpec& spec, std::unique_ptr<PreparedOp>* out);
 
 // Owns an xnn_operator_t.

@@ -24,3 +24,11 @@ egp_add_test_binary(egp_converter_tests
 target_link_libraries(egp_converter_tests PRIVATE egp_converter egp_platform egp_status)
 target_compile_definitions(egp_converter_tests PRIVATE EGP_PASS_MODELS_DIR="${EGP_PASS_MODELS_DIR}")
 add_dependencies(egp_converter_tests egp_pass_models)
+
+# `egopose convert` errors: exit 1 with a message naming the input (2 for a wrong command line).
+egp_add_cli_test(NAME cli_convert_input_directory EXIT 1 SECONDS 5
+  COMMAND convert ${CMAKE_CURRENT_BINARY_DIR} -o ${CMAKE_CURRENT_BINARY_DIR}/never.egp MATCH "is a directory")
+egp_add_cli_test(NAME cli_convert_kernel_zero EXIT 1 SECONDS 10
+  COMMAND convert ${EGP_PASS_MODELS_DIR}/conv_kernel_zero.onnx -o ${CMAKE_CURRENT_BINARY_DIR}/never.egp
+  MATCH "conv_kernel_zero.onnx: the converted graph fails the runtime's load checks, nothing written: .*kernel 0x0")
+egp_add_cli_test(NAME cli_convert_usage EXIT 2 COMMAND convert MATCH "no model given")

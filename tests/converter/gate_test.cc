@@ -1,5 +1,6 @@
 // One gate: the converter runs the runtime's load checks on the file it is about to write and
-// writes nothing when they fail, leaving an existing output untouched.
+// writes nothing when they fail, leaving an existing output untouched. Inputs that are not
+// regular files fail with a message naming them.
 #include <doctest/doctest.h>
 
 #include <filesystem>
@@ -66,6 +67,13 @@ TEST_CASE("gate: a good model still converts onto an existing output") {
   CHECK_MESSAGE(s.ok(), s.to_string());
   CHECK(fs::file_size(out) == report.egp_file_bytes);
   fs::remove_all(dir);
+}
+
+TEST_CASE("gate: a directory as the ONNX input is an error naming it") {
+  const fs::path dir = fs::temp_directory_path();
+  const Status s = convert_onto_existing(dir.string());
+  CHECK(s.code() == StatusCode::kIoError);
+  CHECK(s.message().find("'" + dir.string() + "' is a directory") != std::string::npos);
 }
 
 }  // namespace

@@ -15,6 +15,21 @@ target_link_libraries(egp_async_engine_tests PRIVATE egp_engine)
 egp_add_test_binary(egp_platform_allocation_tests allocation_test.cc pose_test_graph.cc ../support/counting_allocator.cc)
 target_link_libraries(egp_platform_allocation_tests PRIVATE egp_engine)
 
+# The engines against absurd cameras, non-finite poses and a saturated async worker.
+egp_add_test_binary(egp_engine_bad_input_tests engine_bad_input_test.cc pose_test_graph.cc)
+target_link_libraries(egp_engine_bad_input_tests PRIVATE egp_engine)
+
+# The C ABI's struct_size rules and bad values, from C++ (doctest) against the static library.
+egp_add_test_binary(egp_capi_abi_tests capi_abi_test.cc pose_test_graph.cc)
+target_link_libraries(egp_capi_abi_tests PRIVATE egp_capi)
+
+# libegopose.so exports the egopose_* entry points and nothing else (no libstdc++ or XNNPACK
+# symbols a host process could bind to by accident).
+if(CMAKE_SYSTEM_NAME STREQUAL "Linux" AND CMAKE_NM)
+  add_test(NAME libegopose_exports
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_exports.sh ${CMAKE_NM} $<TARGET_FILE:egopose_shared> 20)
+endif()
+
 # Inputs for the C API and CLI tests (test network .egp, an NV12 frame, camera files), written
 # at test time by a fixture.
 add_executable(egp_write_test_inputs write_test_inputs.cc pose_test_graph.cc ../support/egp_builder.cc)
@@ -31,33 +46,73 @@ target_link_libraries(egopose_capi_test PRIVATE egp_capi m)
 add_test(NAME capi_test COMMAND egopose_capi_test ${EGP_PLATFORM_INPUTS} ${EGP_MODELS_DIR}/egopose_default.egp)
 set_tests_properties(capi_test PROPERTIES FIXTURES_REQUIRED platform_inputs)
 
-# The CLI: egopose estimate on the test network and frame, and its errors. The command names the
-# target, not $<TARGET_FILE:...>: only then does a cross build run it under the emulator.
-set(EGP_EST egopose estimate ${EGP_PLATFORM_INPUTS}/pose_test_graph.egp
-    --frame ${EGP_PLATFORM_INPUTS}/frame_896x504.nv12 --format nv12 --height 504)
-add_test(NAME cli_estimate_json COMMAND ${EGP_EST} --width 896 --json
-         --camera ${EGP_PLATFORM_INPUTS}/camera_params_hololens2.txt)
-set_tests_properties(cli_estimate_json PROPERTIES FIXTURES_REQUIRED platform_inputs
-  PASS_REGULAR_EXPRESSION "\"score\": [0-9.e-]+,.*\"rotation\": \\[.*\"translation\": \\[.*\"box\": \\[.*\"hand\": \\[\\[.*\"timing_ms\": {\"pre\": [0-9.e-]+, \"inference\": [0-9.e-]+, \"post\": [0-9.e-]+}")
-add_test(NAME cli_estimate_text_original COMMAND ${EGP_EST} --width 896 --original)
-set_tests_properties(cli_estimate_text_original PROPERTIES FIXTURES_REQUIRED platform_inputs
-  PASS_REGULAR_EXPRESSION "crop +128 x 128 at \\(384, 188\\)")
-add_test(NAME cli_estimate_wrong_size COMMAND ${EGP_EST} --width 640)
-set_tests_properties(cli_estimate_wrong_size PROPERTIES FIXTURES_REQUIRED platform_inputs
-  PASS_REGULAR_EXPRESSION "has 677376 bytes; a 640x504 nv12 frame has 483840")
-add_test(NAME cli_estimate_odd_nv12 COMMAND ${EGP_EST} --width 895)
-set_tests_properties(cli_estimate_odd_nv12 PROPERTIES FIXTURES_REQUIRED platform_inputs
-  PASS_REGULAR_EXPRESSION "even width and height")
-add_test(NAME cli_estimate_camera_missing COMMAND ${EGP_EST} --width 896
-         --camera ${EGP_PLATFORM_INPUTS}/camera_params_missing.txt)
-set_tests_properties(cli_estimate_camera_missing PROPERTIES FIXTURES_REQUIRED platform_inputs
-  PASS_REGULAR_EXPRESSION "camera_params_missing.txt: 3 values; .* py is missing")
-add_test(NAME cli_estimate_camera_nan COMMAND ${EGP_EST} --width 896
-         --camera ${EGP_PLATFORM_INPUTS}/camera_params_nan.txt)
-set_tests_properties(cli_estimate_camera_nan PROPERTIES FIXTURES_REQUIRED platform_inputs
-  PASS_REGULAR_EXPRESSION "fy is not finite")
-add_test(NAME cli_estimate_bad_model COMMAND egopose estimate
-         ${EGP_PLATFORM_INPUTS}/pose_test_graph_short_head.egp --frame ${EGP_PLATFORM_INPUTS}/frame_896x504.nv12
-         --format nv12 --width 896 --height 504)
-set_tests_properties(cli_estimate_bad_model PROPERTIES FIXTURES_REQUIRED platform_inputs
-  PASS_REGULAR_EXPRESSION "output 'regression' has shape \\(1,3060,4\\)")
+# The CLI: egopose estimate on the test network and frame, and its errors. Each test checks the
+# exit code and the message (egp_add_cli_test in tests/CMakeLists.txt).
+set(I ${EGP_PLATFORM_INPUTS})
+set(EGP_EST estimate ${I}/pose_test_graph.egp --frame ${I}/frame_896x504.nv12 --format nv12 --height 504)
+egp_add_cli_test(NAME cli_estimate_json EXIT 0 FIXTURES platform_inputs
+  COMMAND ${EGP_EST} --width 896 --json --camera ${I}/camera_params_hololens2.txt
+  MATCH "\"score\": [0-9.e-]+,.*\"rotation\": \\[.*\"translation\": \\[.*\"box\": \\[.*\"hand\": \\[\\[.*\"timing_ms\": {\"pre\": [0-9.e-]+, \"inference\": [0-9.e-]+, \"post\": [0-9.e-]+}")
+egp_add_cli_test(NAME cli_estimate_text_original EXIT 0 FIXTURES platform_inputs
+  COMMAND ${EGP_EST} --width 896 --original MATCH "crop +128 x 128 at \\(384, 188\\)")
+egp_add_cli_test(NAME cli_estimate_wrong_size EXIT 1 FIXTURES platform_inputs COMMAND ${EGP_EST} --width 640
+  MATCH "frame_896x504.nv12' has 677376 bytes, more than the 483840 .*a 640x504 nv12 frame has 483840")
+egp_add_cli_test(NAME cli_estimate_odd_nv12 EXIT 1 FIXTURES platform_inputs COMMAND ${EGP_EST} --width 895
+  MATCH "even width and height")
+egp_add_cli_test(NAME cli_estimate_camera_missing EXIT 1 FIXTURES platform_inputs
+  COMMAND ${EGP_EST} --width 896 --camera ${I}/camera_params_missing.txt
+  MATCH "camera_params_missing.txt: 3 values. .* py is missing")
+egp_add_cli_test(NAME cli_estimate_camera_nan EXIT 1 FIXTURES platform_inputs
+  COMMAND ${EGP_EST} --width 896 --camera ${I}/camera_params_nan.txt MATCH "fy is not finite")
+egp_add_cli_test(NAME cli_estimate_bad_model EXIT 1 FIXTURES platform_inputs
+  COMMAND estimate ${I}/pose_test_graph_short_head.egp --frame ${I}/frame_896x504.nv12 --format nv12 --width 896 --height 504
+  MATCH "output 'regression' has shape \\(1,3060,4\\)")
+egp_add_cli_test(NAME cli_estimate_usage EXIT 2 COMMAND estimate model.egp --frame f.nv12 --bogus
+  MATCH "unknown option '--bogus'")
+egp_add_cli_test(NAME cli_run_usage EXIT 2 COMMAND run model.egp MATCH "usage: egopose run")
+
+# Bad inputs (write_bad_inputs.cc): each fails with exit 1 and a message naming the file or the
+# value, well within SECONDS (a hang or an unbounded read would time out or abort).
+add_executable(egp_write_bad_inputs write_bad_inputs.cc ../support/egp_builder.cc ../support/tiny_graphs.cc)
+target_link_libraries(egp_write_bad_inputs PRIVATE egp_options egp_format)
+set(B ${CMAKE_CURRENT_BINARY_DIR}/bad_inputs)
+add_test(NAME platform_bad_inputs COMMAND egp_write_bad_inputs ${B})
+set_tests_properties(platform_bad_inputs PROPERTIES FIXTURES_SETUP bad_inputs)
+set(EGP_RUN run ${I}/pose_test_graph.egp --output-dir ${CMAKE_CURRENT_BINARY_DIR}/run_out --input)
+egp_add_cli_test(NAME cli_run_input_directory EXIT 1 SECONDS 5 FIXTURES platform_inputs bad_inputs
+  COMMAND ${EGP_RUN} ${B}/a_directory MATCH "a_directory' is a directory")
+egp_add_cli_test(NAME cli_estimate_frame_directory EXIT 1 SECONDS 5 FIXTURES platform_inputs bad_inputs
+  COMMAND ${EGP_EST} --width 896 --frame ${B}/a_directory MATCH "frame file '[^']*a_directory' is a directory")
+egp_add_cli_test(NAME cli_estimate_frame_dev_zero EXIT 1 SECONDS 5 FIXTURES platform_inputs
+  COMMAND ${EGP_EST} --width 896 --frame /dev/zero MATCH "frame file '/dev/zero' is not a regular file")
+egp_add_cli_test(NAME cli_estimate_camera_dev_zero EXIT 1 SECONDS 5 FIXTURES platform_inputs
+  COMMAND ${EGP_EST} --width 896 --camera /dev/zero MATCH "camera file '/dev/zero' is not a regular file")
+egp_add_cli_test(NAME cli_run_model_fifo EXIT 1 SECONDS 5 FIXTURES bad_inputs
+  COMMAND run ${B}/model.fifo --input ${B}/all_nan.npy --output-dir ${CMAKE_CURRENT_BINARY_DIR}/run_out
+  MATCH "model file '[^']*model.fifo' is a FIFO")
+egp_add_cli_test(NAME cli_estimate_model_fifo EXIT 1 SECONDS 5 FIXTURES platform_inputs bad_inputs
+  COMMAND estimate ${B}/model.fifo --frame ${I}/frame_896x504.nv12 --format nv12 --width 896 --height 504
+  MATCH "model file '[^']*model.fifo' is a FIFO")
+egp_add_cli_test(NAME cli_run_npy_shape_overflow EXIT 1 SECONDS 5 FIXTURES platform_inputs bad_inputs
+  COMMAND ${EGP_RUN} ${B}/shape_overflow.npy MATCH "shape_overflow.npy: shape .* has more elements than fit in 64 bits")
+foreach(kind nan inf neg_inf)
+  egp_add_cli_test(NAME cli_run_all_${kind}_input EXIT 1 SECONDS 5 FIXTURES platform_inputs bad_inputs
+    COMMAND ${EGP_RUN} ${B}/all_${kind}.npy MATCH "all_${kind}.npy: element 0 is -?(nan|inf). .*finite inputs only")
+endforeach()
+egp_add_cli_test(NAME cli_estimate_camera_huge_fx EXIT 1 SECONDS 5 FIXTURES platform_inputs bad_inputs
+  COMMAND ${EGP_EST} --width 896 --camera ${B}/camera_huge_fx.txt MATCH "camera_huge_fx.txt: camera: focal length fx 1e\\+308 is outside the sane range")
+egp_add_cli_test(NAME cli_estimate_camera_huge_cx EXIT 1 SECONDS 5 FIXTURES platform_inputs bad_inputs
+  COMMAND ${EGP_EST} --width 896 --camera ${B}/camera_huge_cx.txt MATCH "camera_huge_cx.txt: camera: px 1e\\+300 is outside the sane range")
+egp_add_cli_test(NAME cli_estimate_unnamed_output EXIT 1 SECONDS 5 FIXTURES platform_inputs bad_inputs
+  COMMAND estimate ${B}/unnamed_output.egp --frame ${I}/frame_896x504.nv12 --format nv12 --width 896 --height 504
+  MATCH "the model has no output 'regression'")
+
+# bench reports the ISA in use (EGP_FORCE_ISA picks the scalar kernels here) and times ops only
+# when asked: without --profile the JSON ends after "isa", with it every op type has a time.
+egp_add_cli_test(NAME cli_bench_forced_isa EXIT 0 FIXTURES platform_inputs ENVIRONMENT EGP_FORCE_ISA=scalar
+  COMMAND bench ${I}/pose_test_graph.egp --runs 2 MATCH "ops, isa scalar, [0-9]+ thread")
+egp_add_cli_test(NAME cli_bench_json_without_profile EXIT 0 FIXTURES platform_inputs ENVIRONMENT EGP_FORCE_ISA=scalar
+  COMMAND bench ${I}/pose_test_graph.egp --runs 2 --json MATCH "\"isa\": \"scalar\"}")
+egp_add_cli_test(NAME cli_bench_json_profile EXIT 0 FIXTURES platform_inputs
+  COMMAND bench ${I}/pose_test_graph.egp --runs 2 --json --profile
+  MATCH "\"profile_ms_per_run\": {\"[A-Za-z0-9]+\": (0\\.0*[1-9]|[1-9])")

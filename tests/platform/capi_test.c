@@ -55,7 +55,7 @@ static void test_without_engine(const char* dir) {
   CHECK(strcmp(egopose_status_string(12345), "unknown status") == 0);
   egopose_options_init(&options);
   CHECK(options.struct_size == sizeof options);
-  CHECK(options.threads == 1);
+  CHECK(options.threads == 0); /* one thread per available core */
   CHECK(options.score_threshold == 0.5f);
   CHECK(options.nms_iou == 0.5f);
   CHECK(options.decode_mode == EGOPOSE_DECODE_CONSISTENT);
@@ -83,7 +83,7 @@ static void test_without_engine(const char* dir) {
 
   /* Options: a bad value, a struct_size from nowhere. */
   snprintf(path, sizeof path, "%s/pose_test_graph.egp", dir);
-  options.threads = 0;
+  options.threads = 65;
   CHECK(egopose_engine_create_from_file(path, &options, &engine) == EGOPOSE_STATUS_INVALID_ARGUMENT);
   CHECK(contains(egopose_thread_last_error(), "threads"));
   egopose_options_init(&options);

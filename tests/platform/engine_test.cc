@@ -196,7 +196,7 @@ TEST_CASE("engine: models that post-processing cannot use are rejected with the 
   st = PoseEngine::create_from_buffer(nullptr, 0, EngineOptions(), &e);
   CHECK_FALSE(st.ok());
   EngineOptions bad;
-  bad.threads = 0;
+  bad.threads = 65;
   const std::vector<uint8_t> file = test::pose_test_graph();
   CHECK_FALSE(PoseEngine::create_from_buffer(file.data(), file.size(), bad, &e).ok());
 }

@@ -8,18 +8,10 @@
 #include <vector>
 
 #include "tests/platform/pose_test_graph.h"
+#include "tests/support/write_file.h"
 
-namespace {
-
-bool write(const std::string& path, const void* data, size_t size) {
-  std::ofstream f(path, std::ios::binary);
-  f.write(static_cast<const char*>(data), static_cast<std::streamsize>(size));
-  return static_cast<bool>(f);
-}
-
-bool write_text(const std::string& path, const std::string& text) { return write(path, text.data(), text.size()); }
-
-}  // namespace
+using egp::test::write_file;
+using egp::test::write_text_file;
 
 int main(int argc, char** argv) {
   if (argc != 2) {
@@ -48,13 +40,13 @@ int main(int argc, char** argv) {
       frame[static_cast<size_t>(w) * h + static_cast<size_t>(y) * w + 2 * x] = static_cast<uint8_t>(100 + x % 56);
       frame[static_cast<size_t>(w) * h + static_cast<size_t>(y) * w + 2 * x + 1] = static_cast<uint8_t>(150 - y % 40);
     }
-  const bool ok = write(dir + "/pose_test_graph.egp", model.data(), model.size()) &&
-                  write(dir + "/pose_test_graph_short_head.egp", bad_model.data(), bad_model.size()) &&
-                  write(dir + "/frame_896x504.nv12", frame.data(), frame.size()) &&
-                  write_text(dir + "/camera_params_hololens2.txt",
+  const bool ok = write_file(dir + "/pose_test_graph.egp", model.data(), model.size()) &&
+                  write_file(dir + "/pose_test_graph_short_head.egp", bad_model.data(), bad_model.size()) &&
+                  write_file(dir + "/frame_896x504.nv12", frame.data(), frame.size()) &&
+                  write_text_file(dir + "/camera_params_hololens2.txt",
                              "687.7084133264314 688.8967461985196 435.87585657815976 242.48218786961218 1000 1.0\n") &&
-                  write_text(dir + "/camera_params_missing.txt", "687.7 688.9 435.9\n") &&
-                  write_text(dir + "/camera_params_nan.txt", "687.7 nan 435.9 242.5 1000 1\n");
+                  write_text_file(dir + "/camera_params_missing.txt", "687.7 688.9 435.9\n") &&
+                  write_text_file(dir + "/camera_params_nan.txt", "687.7 nan 435.9 242.5 1000 1\n");
   if (!ok) {
     std::fprintf(stderr, "egp_write_test_inputs: cannot write into %s\n", dir.c_str());
     return 1;

@@ -22,7 +22,7 @@ TEST_CASE("session options and inputs are checked with messages that say what is
   auto model = load(test::se_block_graph());
   std::unique_ptr<Session> s;
   SessionOptions bad_threads;
-  bad_threads.threads = 0;
+  bad_threads.threads = -1;
   Status st = Session::create(*model, bad_threads, &s);
   CHECK(st.code() == StatusCode::kInvalidArgument);
   CHECK(st.message().find("threads") != std::string::npos);
