@@ -10,7 +10,8 @@
  *  - Structs passed in or out start with `struct_size`: set it to sizeof(the struct) (the *_init
  *    functions do). The library reads or writes at most struct_size bytes, so a caller built
  *    against a newer, larger version of a struct works with an older library and vice versa
- *    (fields are only ever appended). A struct_size smaller than version 1's is rejected.
+ *    (fields are only ever appended). Any struct_size at least version 1's (the end of the
+ *    struct's last version-1 field) is accepted; a smaller one is rejected.
  *  - Integers are fixed-size; enums are passed as int32_t. Units: pixels, metres, radians, ms.
  *  - Errors: egopose_engine_last_error() gives the message of the most recent failed call on an
  *    engine; egopose_thread_last_error() the one of the most recent failed call without an engine
