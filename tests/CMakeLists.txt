@@ -62,6 +62,9 @@ endif()
 if(EGP_SANITIZE AND CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   add_executable(egp_make_fuzz_seeds fuzz/make_fuzz_seeds.cc support/egp_builder.cc support/tiny_graphs.cc)
   target_link_libraries(egp_make_fuzz_seeds PRIVATE egp_options egp_format)
+  # Coverage feedback must come from the loader and the session, not only from the harness:
+  # without it the fuzzer mutates blind (32 edges). The hooks cost the other tests little.
+  target_compile_options(egp_runtime PRIVATE -fsanitize=fuzzer-no-link)
   add_executable(egp_model_load_fuzz fuzz/model_load_fuzz.cc)
   target_compile_options(egp_model_load_fuzz PRIVATE -fsanitize=fuzzer)
   target_link_options(egp_model_load_fuzz PRIVATE -fsanitize=fuzzer)

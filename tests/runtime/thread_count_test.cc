@@ -1,10 +1,13 @@
-// Thread counts: the default is one thread per available core, and asking for more threads than
-// cores never costs more than 1.5x the time at the core count (spinning pool workers without a
-// core of their own used to stall every op: 3 threads on 2 cores were 100x slower).
+// Thread counts: the default is one thread per available core, a request for more starts no
+// worker without a core, and idle workers sleep rather than spin (spinning pool workers without a
+// core of their own used to stall every op: 3 threads on 2 cores were 100x slower than 2).
 #include <doctest/doctest.h>
 
-#include <algorithm>
+#include <time.h>
+
 #include <chrono>
+#include <filesystem>
+#include <thread>
 #include <vector>
 
 #include "runtime/core_count.h"
@@ -28,21 +31,19 @@ std::vector<uint8_t> conv_stack_graph() {
   return b.finish({0}, {x});
 }
 
-// The fastest of `runs` inferences, in ms: the minimum is what the configuration can do, the
-// rest is other load on the machine.
-double fastest_run_ms(const Model& model, int threads, int runs) {
-  SessionOptions options;
-  options.threads = threads;
-  std::unique_ptr<Session> session;
-  REQUIRE(Session::create(model, options, &session).ok());
-  double best = 1e30;
-  for (int i = 0; i < runs; ++i) {
-    const auto t0 = std::chrono::steady_clock::now();
-    REQUIRE(session->run().ok());
-    best = std::min(best, std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
-  }
-  return best;
+#if defined(__linux__)
+int process_threads() {
+  int n = 0;
+  for ([[maybe_unused]] const auto& entry : std::filesystem::directory_iterator("/proc/self/task")) ++n;
+  return n;
 }
+
+double process_cpu_ms() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return t.tv_sec * 1e3 + t.tv_nsec / 1e6;
+}
+#endif
 
 TEST_CASE("threads: 0 means one per available core, and requests above the core count are capped") {
   const int cores = available_cores();
@@ -64,18 +65,40 @@ TEST_CASE("threads: 0 means one per available core, and requests above the core 
   }
 }
 
-TEST_CASE("threads: more threads than cores cost at most 1.5x the time at the core count") {
+#if defined(__linux__)
+TEST_CASE("threads: a request above the core count starts no thread without a core") {
   const int cores = available_cores();
   const std::vector<uint8_t> file = conv_stack_graph();
   std::unique_ptr<Model> model;
   REQUIRE(Model::load_buffer(file.data(), file.size(), &model).ok());
-  const double at_cores = fastest_run_ms(*model, cores, 15);
-  for (int threads : {cores + 1, 3 * cores, kMaxSessionThreads}) {
-    const double t = fastest_run_ms(*model, threads, 15);
-    MESSAGE(threads << " threads on " << cores << " cores: " << t << " ms, " << cores << " threads: " << at_cores << " ms");
-    CHECK(t <= 1.5 * at_cores);
-  }
+  const int before = process_threads();
+  SessionOptions options;
+  options.threads = kMaxSessionThreads;
+  std::unique_ptr<Session> session;
+  REQUIRE(Session::create(*model, options, &session).ok());
+  REQUIRE(session->run().ok());
+  // The caller is the pool's first thread, so a pool of `cores` adds cores - 1 workers.
+  CHECK(process_threads() - before <= cores - 1);
 }
+
+TEST_CASE("threads: pool workers sleep after an op instead of spinning for the next") {
+  const std::vector<uint8_t> file = conv_stack_graph();
+  std::unique_ptr<Model> model;
+  REQUIRE(Model::load_buffer(file.data(), file.size(), &model).ok());
+  SessionOptions options;
+  options.threads = 2;  // a worker even on one core: the test is about what it does when idle
+  std::unique_ptr<Session> session;
+  REQUIRE(Session::create(*model, options, &session).ok());
+  REQUIRE(session->run().ok());
+  // pthreadpool's default is a million pause instructions (tens of ms of CPU) before sleeping;
+  // with every op passing PTHREADPOOL_FLAG_YIELD_WORKERS the idle process uses next to none.
+  const double cpu0 = process_cpu_ms();
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  const double idle_cpu_ms = process_cpu_ms() - cpu0;
+  MESSAGE("CPU time of the process in 200 ms after a run: " << idle_cpu_ms << " ms");
+  CHECK(idle_cpu_ms < 5.0);
+}
+#endif
 
 }  // namespace
 }  // namespace egp
