@@ -1,5 +1,5 @@
-// Session: bad options and inputs are clear errors; NaN and Inf in the input propagate through
-// every op without crashing; requested outputs skip the work nobody asked for.
+// Session: bad options and inputs are clear errors (NaN and Inf in the input are refused, naming
+// where); requested outputs skip the work nobody asked for.
 #include <doctest/doctest.h>
 
 #include <cmath>
@@ -22,7 +22,7 @@ TEST_CASE("session options and inputs are checked with messages that say what is
   auto model = load(test::se_block_graph());
   std::unique_ptr<Session> s;
   SessionOptions bad_threads;
-  bad_threads.threads = 0;
+  bad_threads.threads = -1;
   Status st = Session::create(*model, bad_threads, &s);
   CHECK(st.code() == StatusCode::kInvalidArgument);
   CHECK(st.message().find("threads") != std::string::npos);

@@ -1,0 +1,104 @@
+// Thread counts: the default is one thread per available core, a request for more starts no
+// worker without a core, and idle workers sleep rather than spin (spinning pool workers without a
+// core of their own used to stall every op: 3 threads on 2 cores were 100x slower than 2).
+#include <doctest/doctest.h>
+
+#include <time.h>
+
+#include <chrono>
+#include <filesystem>
+#include <thread>
+#include <vector>
+
+#include "runtime/core_count.h"
+#include "runtime/session.h"
+#include "tests/support/egp_builder.h"
+
+namespace egp {
+namespace {
+
+// input [1,32,32,64] -> 12 x (3x3 conv 64->64, swish): ~10 ms, in enough ops that a stall per op shows.
+std::vector<uint8_t> conv_stack_graph() {
+  test::EgpBuilder b;
+  int x = b.add_tensor("input", {1, 32, 32, 64});
+  const int w = b.add_buffer(std::vector<float>(64 * 3 * 3 * 64, 0.01f));
+  for (int i = 0; i < 12; ++i) {
+    const int y = b.add_tensor("conv" + std::to_string(i), {1, 32, 32, 64});
+    b.add_op(fb::OpParams::Conv2D, fb::CreateConv2D(b.fbb(), 3, 3, 1, 1, 1, 1, 1, 1, 1, w, -1, fb::Activation::SWISH).Union(),
+             {x}, {y}, "conv" + std::to_string(i));
+    x = y;
+  }
+  return b.finish({0}, {x});
+}
+
+#if defined(__linux__)
+int process_threads() {
+  int n = 0;
+  for ([[maybe_unused]] const auto& entry : std::filesystem::directory_iterator("/proc/self/task")) ++n;
+  return n;
+}
+
+double process_cpu_ms() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return t.tv_sec * 1e3 + t.tv_nsec / 1e6;
+}
+#endif
+
+TEST_CASE("threads: 0 means one per available core, and requests above the core count are capped") {
+  const int cores = available_cores();
+  REQUIRE(cores >= 1);
+  CHECK(effective_threads(0) == cores);
+  CHECK(effective_threads(1) == 1);
+  CHECK(effective_threads(cores) == cores);
+  CHECK(effective_threads(cores + 1) == cores);
+  CHECK(effective_threads(kMaxSessionThreads) == cores);
+  const std::vector<uint8_t> file = conv_stack_graph();
+  std::unique_ptr<Model> model;
+  REQUIRE(Model::load_buffer(file.data(), file.size(), &model).ok());
+  for (int requested : {0, 1, cores + 1, kMaxSessionThreads}) {
+    SessionOptions options;
+    options.threads = requested;
+    std::unique_ptr<Session> session;
+    REQUIRE(Session::create(*model, options, &session).ok());
+    CHECK(session->threads() == effective_threads(requested));
+  }
+}
+
+#if defined(__linux__)
+TEST_CASE("threads: a request above the core count starts no thread without a core") {
+  const int cores = available_cores();
+  const std::vector<uint8_t> file = conv_stack_graph();
+  std::unique_ptr<Model> model;
+  REQUIRE(Model::load_buffer(file.data(), file.size(), &model).ok());
+  const int before = process_threads();
+  SessionOptions options;
+  options.threads = kMaxSessionThreads;
+  std::unique_ptr<Session> session;
+  REQUIRE(Session::create(*model, options, &session).ok());
+  REQUIRE(session->run().ok());
+  // The caller is the pool's first thread, so a pool of `cores` adds cores - 1 workers.
+  CHECK(process_threads() - before <= cores - 1);
+}
+
+TEST_CASE("threads: pool workers sleep after an op instead of spinning for the next") {
+  const std::vector<uint8_t> file = conv_stack_graph();
+  std::unique_ptr<Model> model;
+  REQUIRE(Model::load_buffer(file.data(), file.size(), &model).ok());
+  SessionOptions options;
+  options.threads = 2;  // a worker even on one core: the test is about what it does when idle
+  std::unique_ptr<Session> session;
+  REQUIRE(Session::create(*model, options, &session).ok());
+  REQUIRE(session->run().ok());
+  // pthreadpool's default is a million pause instructions (tens of ms of CPU) before sleeping;
+  // with every op passing PTHREADPOOL_FLAG_YIELD_WORKERS the idle process uses next to none.
+  const double cpu0 = process_cpu_ms();
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  const double idle_cpu_ms = process_cpu_ms() - cpu0;
+  MESSAGE("CPU time of the process in 200 ms after a run: " << idle_cpu_ms << " ms");
+  CHECK(idle_cpu_ms < 5.0);
+}
+#endif
+
+}  // namespace
+}  // namespace egp
