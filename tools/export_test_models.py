@@ -28,7 +28,7 @@ SUFFIXES = (".onnx", ".input.npy", ".reference.npz")
 
 # The code that shapes an export's bytes; a change to any of it (not to its comments or
 # docstrings) re-exports every variant.
-EXPORT_SOURCES = ["tools/export_onnx.py", "tools/onnx_static_pad.py", "tools/dependencies.py", "tools/__init__.py"]
+EXPORT_SOURCES = ["tools/export_onnx.py", "tools/onnx_static_pad.py", "tools/__init__.py"]
 
 
 def code_without_docs(path):

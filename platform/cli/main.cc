@@ -21,7 +21,7 @@ void print_usage() {
       "  estimate MODEL.egp --frame FILE --format nv12|i420|bgra|bgr|rgb --width W --height H\n"
       "           [--stride S] [--camera FILE] [--original] [--crop N] [--json] [--threads N]\n"
       "                                               one camera frame -> drill pose + hand joints\n"
-      "  demo [--model-dir D] [--threads N] [--frames F] [--async]\n"
+      "  demo [--model-dir D] [--threads N] [--frames F] [--async] [--sequence DIR]\n"
       "                                               the bundled model on a generated camera sequence\n"
       "  --threads N: default (0) one per available core; more than that are capped at it\n"
       "  exit codes: 0 ok, 1 error (the message names the file or value), 2 wrong command line\n");
