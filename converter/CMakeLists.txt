@@ -32,7 +32,7 @@ add_library(egp_converter STATIC
 target_link_libraries(egp_converter
   PUBLIC egp_options egp_format egp_status
   # egp_runtime for plan_arena: the arena figure printed is the runtime's own plan.
-  PRIVATE egp_runtime onnx onnx_proto protobuf::libprotobuf)
+  PRIVATE egp_runtime egp_cli_args onnx onnx_proto protobuf::libprotobuf)
 
 # Developer entry point; the product binary is `egopose convert` (platform/cli).
 add_executable(egp_convert egp_convert_main.cc)

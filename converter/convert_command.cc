@@ -5,15 +5,21 @@
 
 #include "converter/converter.h"
 #include "converter/ir/dump.h"
+#include "platform/cli/cli_args.h"
 
 namespace egp {
 namespace {
 
-constexpr const char* kUsage =
-    "usage: egopose convert MODEL.onnx [-o MODEL.egp] [--dump]\n"
-    "  Converts an ONNX export of the HMD-EgoPose network (opset 9..17) into the .egp graph.\n"
-    "  -o PATH   output file (default: MODEL with .egp instead of .onnx)\n"
-    "  --dump    print the optimized graph: op counts and one line per op\n";
+const cli::CommandSpec kConvertSpec = {
+    "convert", "egopose convert MODEL.onnx [-o MODEL.egp] [--dump]",
+    "Converts an ONNX export of the HMD-EgoPose network (opset 9..17) into the .egp graph the runtime\n"
+    "loads. The file is checked by the runtime's loader before it is written; on any error nothing is\n"
+    "written and an existing output is left as it was.\n\n"
+    "  -o, --output PATH  output file (default: MODEL with .egp instead of .onnx)\n"
+    "  --dump             print the optimized graph: op counts and one line per op\n\n"
+    "Exit codes: 0 ok, 1 error (the message names the node, file or value), 2 wrong command line.\n",
+    {"output"},
+    {"dump"}};
 
 std::string with_thousands(uint64_t v) {
   std::string digits = std::to_string(v), out;
@@ -50,34 +56,14 @@ void print_report(const ConvertOptions& options, const ConvertReport& r) {
 }  // namespace
 
 int convert_command_main(int argc, char** argv) {
+  cli::Args args;
+  if (const int code = cli::parse_command_line(kConvertSpec, argc - 1, argv + 1, &args); code >= 0) return code;
+  if (args.positional().size() != 1)
+    return cli::usage_error(kConvertSpec, args.positional().empty() ? "no model given" : "more than one model given");
   ConvertOptions options;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    if (arg == "-h" || arg == "--help") {
-      std::fputs(kUsage, stdout);
-      return 0;
-    } else if (arg == "-o" || arg == "--output") {
-      if (i + 1 >= argc) {
-        std::fprintf(stderr, "egopose convert: %s needs a path\n%s", arg.c_str(), kUsage);
-        return 2;
-      }
-      options.output_path = argv[++i];
-    } else if (arg == "--dump") {
-      options.dump = true;
-    } else if (!arg.empty() && arg[0] == '-') {
-      std::fprintf(stderr, "egopose convert: unknown option '%s'\n%s", arg.c_str(), kUsage);
-      return 2;
-    } else if (options.input_path.empty()) {
-      options.input_path = arg;
-    } else {
-      std::fprintf(stderr, "egopose convert: more than one model given ('%s')\n%s", arg.c_str(), kUsage);
-      return 2;
-    }
-  }
-  if (options.input_path.empty()) {
-    std::fprintf(stderr, "egopose convert: no model given\n%s", kUsage);
-    return 2;
-  }
+  options.input_path = args.positional()[0];
+  options.output_path = args.get("output");
+  options.dump = args.has("dump");
   if (options.output_path.empty()) options.output_path = default_output(options.input_path);
 
   ConvertReport report;

@@ -45,11 +45,29 @@ if(CMAKE_SYSTEM_NAME STREQUAL "Linux" OR CMAKE_SYSTEM_NAME STREQUAL "Android")
   set_target_properties(egopose_shared PROPERTIES LINK_DEPENDS ${egp_exports_map})
 endif()
 
-add_executable(egopose cli/main.cc cli/cli_args.cc cli/run_command.cc cli/bench_command.cc cli/demo_command.cc
-               cli/demo_sequence.cc
-               cli/estimate_command.cc)
-target_link_libraries(egopose PRIVATE egp_platform egp_runtime egp_engine)
-target_compile_definitions(egopose PRIVATE EGP_DEFAULT_MODEL_DIR="${EGP_MODELS_DIR}")
+# The one argument parser of every egopose subcommand (convert's too, in the converter).
+add_library(egp_cli_args STATIC cli/cli_args.cc)
+target_link_libraries(egp_cli_args PUBLIC egp_options egp_status)
+
+add_executable(egopose cli/main.cc cli/run_command.cc cli/bench_command.cc cli/demo_command.cc
+               cli/demo_sequence.cc cli/estimate_command.cc cli/overlay_output.cc)
+target_link_libraries(egopose PRIVATE egp_cli_args egp_platform egp_runtime egp_engine)
+# The version --version prints: the project's and the commit it was configured from.
+find_package(Git QUIET)
+set(EGP_GIT_HASH unknown)
+if(GIT_FOUND)
+  execute_process(COMMAND ${GIT_EXECUTABLE} rev-parse --short=12 HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                  OUTPUT_VARIABLE git_hash OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET RESULT_VARIABLE git_result)
+  if(git_result EQUAL 0 AND git_hash)
+    set(EGP_GIT_HASH ${git_hash})
+  endif()
+endif()
+target_compile_definitions(egopose PRIVATE EGP_DEFAULT_MODEL_DIR="${EGP_MODELS_DIR}"
+                           EGP_VERSION_STRING="${PROJECT_VERSION}" EGP_GIT_HASH="${EGP_GIT_HASH}")
+if(TARGET egp_overlay)
+  target_link_libraries(egopose PRIVATE egp_overlay)
+  target_compile_definitions(egopose PRIVATE EGP_HAVE_OVERLAY=1)
+endif()
 if(EGP_BUILD_CONVERTER)
   target_link_libraries(egopose PRIVATE egp_converter)
   target_compile_definitions(egopose PRIVATE EGP_HAVE_CONVERTER=1)

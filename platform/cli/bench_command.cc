@@ -61,15 +61,27 @@ void print_json(const BenchResult& r, const Session& s, bool profile) {
 
 }  // namespace
 
+const CommandSpec kBenchSpec = {
+    "bench", "egopose bench MODEL.egp [--threads N] [--runs R] [--json] [--profile]",
+    "Loads and prepares the model, runs it on a fixed image-like input and prints load, prepare,\n"
+    "first-run, minimum and median latency, the arena and peak RSS, and the kernel ISA in use\n"
+    "(EGP_FORCE_ISA=scalar|avx2|avx512|neon overrides it).\n\n"
+    "  --threads N   0 (default): one per available core; more than the cores are capped\n"
+    "  --runs R      timed runs after the first (default 20)\n"
+    "  --json        one JSON object instead of text\n"
+    "  --profile     time per op type as well\n\n"
+    "Exit codes: 0 ok, 1 error (the message names the file or value), 2 wrong command line.\n",
+    {"threads", "runs"},
+    {"json", "profile"}};
+
 int bench_command(int argc, char** argv) {
   Args args;
-  Status st = Args::parse(argc, argv, {"threads", "runs"}, {"json", "profile"}, &args);
+  if (const int code = parse_command_line(kBenchSpec, argc, argv, &args); code >= 0) return code;
   BenchResult r;
-  if (st.ok()) st = args.get_int("threads", 0, 0, kMaxSessionThreads, &r.threads);
+  Status st = args.get_int("threads", 0, 0, kMaxSessionThreads, &r.threads);
   if (st.ok()) st = args.get_int("runs", 20, 1, 100000, &r.runs);
-  if (st.ok() && args.positional().size() != 1)
-    st = invalid_argument("usage: egopose bench MODEL.egp [--threads N] [--runs R] [--json] [--profile]");
-  if (!st.ok()) return report_usage_error("bench", st.to_string().c_str());
+  if (!st.ok()) return usage_error(kBenchSpec, st.message());
+  if (args.positional().size() != 1) return usage_error(kBenchSpec, "needs exactly one MODEL.egp");
 
   const std::string path = args.positional()[0];
   std::unique_ptr<Model> model;

@@ -1,6 +1,7 @@
 #include "platform/cli/cli_args.h"
 
 #include <cerrno>
+#include <cstdio>
 #include <cstdlib>
 
 namespace egp::cli {
@@ -10,7 +11,9 @@ Status Args::parse(int argc, char** argv, const std::set<std::string>& options, 
   *out = Args();
   for (int i = 0; i < argc; ++i) {
     std::string a = argv[i];
-    if (a.size() > 2 && a.compare(0, 2, "--") == 0) {
+    if (a == "--help" || a == "-h") {
+      out->help_ = true;
+    } else if (a.size() > 2 && a.compare(0, 2, "--") == 0) {
       std::string key = a.substr(2), value;
       const size_t eq = key.find('=');
       if (eq != std::string::npos) {
@@ -57,6 +60,22 @@ Status Args::get_int(const std::string& key, int fallback, int lo, int hi, int* 
                             ", got '" + it->second + "'");
   *out = static_cast<int>(v);
   return Status();
+}
+
+int usage_error(const CommandSpec& spec, const std::string& message) {
+  std::fprintf(stderr, "egopose %s: %s\nusage: %s\n(egopose %s --help says more)\n", spec.name, message.c_str(),
+               spec.synopsis, spec.name);
+  return 2;
+}
+
+int parse_command_line(const CommandSpec& spec, int argc, char** argv, Args* out) {
+  const Status st = Args::parse(argc, argv, spec.options, spec.flags, out);
+  if (out->help()) {
+    std::printf("usage: %s\n\n%s", spec.synopsis, spec.help);
+    return 0;
+  }
+  if (!st.ok()) return usage_error(spec, st.message());
+  return -1;
 }
 
 }  // namespace egp::cli

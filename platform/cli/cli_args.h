@@ -1,5 +1,7 @@
-// A small argument parser shared by the egopose subcommands: positionals, `--key value`
-// options and `--flag` switches, with errors that name the offending argument.
+// The argument parser shared by every egopose subcommand: positionals, `--key value` options,
+// `--flag` switches and --help/-h, with errors that name the offending argument. Exit codes
+// everywhere: 0 success or --help, 1 a failure (the message names the file or value), 2 a wrong
+// command line.
 #pragma once
 
 #include <map>
@@ -11,6 +13,25 @@
 
 namespace egp::cli {
 
+// What one subcommand accepts, and the text of its --help.
+struct CommandSpec {
+  const char* name;      // "run"
+  const char* synopsis;  // "egopose run MODEL.egp --input X.npy --output-dir D [--threads N]"
+  const char* help;      // what it does, each option, what it writes, exit codes
+  std::set<std::string> options;  // `--key value` (or --key=value)
+  std::set<std::string> flags;    // `--flag`
+};
+
+class Args;
+
+// The one command-line entry of every subcommand: parses argv against `spec`. Returns -1 when
+// the command should run; otherwise the exit code to return at once: 0 after printing --help
+// (or -h) to stdout, 2 after printing a usage error (unknown option, missing value) to stderr.
+int parse_command_line(const CommandSpec& spec, int argc, char** argv, Args* out);
+
+// Prints "egopose <command>: <message>", the synopsis and a pointer to --help; returns 2.
+int usage_error(const CommandSpec& spec, const std::string& message);
+
 class Args {
  public:
   // `options` take a value, `flags` do not; anything else starting with "--" is an error.
@@ -18,6 +39,7 @@ class Args {
                       Args* out);
 
   const std::vector<std::string>& positional() const { return positional_; }
+  bool help() const { return help_; }
   bool has(const std::string& key) const { return values_.count(key) > 0; }
   std::string get(const std::string& key, const std::string& fallback = "") const;
   // Integer option within [lo, hi]; fails naming the option.
@@ -26,6 +48,7 @@ class Args {
  private:
   std::vector<std::string> positional_;
   std::map<std::string, std::string> values_;
+  bool help_ = false;
 };
 
 }  // namespace egp::cli

@@ -11,7 +11,5 @@ int estimate_command(int argc, char** argv);
 
 // Prints "egopose <command>: <message>" and returns 1.
 int report_failure(const char* command, const char* message);
-// The same for a wrong command line (unknown option, missing argument, value out of range): returns 2.
-int report_usage_error(const char* command, const char* message);
 
 }  // namespace egp::cli

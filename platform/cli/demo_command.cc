@@ -1,4 +1,4 @@
-// egopose demo [--model-dir D] [--threads N] [--frames F] [--async] [--sequence DIR]
+// egopose demo [--model-dir D] [--threads N] [--frames F] [--async] [--sequence DIR] [--overlay-dir OUT]
 //
 // With --sequence DIR: the rendered synthetic sequence with ground truth in DIR (tools/demo.sh
 // makes it), errors per frame and in the summary, tracking crop on and off (demo_sequence.h).
@@ -16,13 +16,16 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
+#include <string>
 #include <thread>
 #include <vector>
 
 #include "platform/cli/cli_args.h"
 #include "platform/cli/commands.h"
 #include "platform/cli/demo_sequence.h"
+#include "platform/cli/overlay_output.h"
 #include "platform/engine/async_pose_engine.h"
 #include "platform/engine/pose_engine.h"
 
@@ -121,7 +124,7 @@ void print_comparison(double per_pose_ms) {
               kOriginalOnDeviceMs / per_pose_ms);
 }
 
-int run_sync(PoseEngine& engine, int frames) {
+int run_sync(PoseEngine& engine, int frames, const std::string& overlay_dir) {
   SampleSequence seq;
   std::vector<double> pre, inference, post, total;
   int detected = 0, off_centre = 0;
@@ -133,7 +136,12 @@ int run_sync(PoseEngine& engine, int frames) {
     const auto t0 = Clock::now();
     const Status st = engine.estimate(frame, &r);
     busy_ms += std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-    if (!st.ok()) return report_usage_error("demo", st.to_string().c_str());
+    if (!st.ok()) return report_failure("demo", st.to_string().c_str());
+    if (!overlay_dir.empty()) {
+      const std::string path = overlay_dir + "/frame_" + std::to_string(1000 + f).substr(1) + ".png";
+      if (Status w = write_overlay(path, frame, r, engine.camera_for(kWidth, kHeight)); !w.ok())
+        return report_failure("demo", w.to_string().c_str());
+    }
     print_frame(f, r);
     pre.push_back(r.timing.pre_ms);
     inference.push_back(r.timing.inference_ms);
@@ -163,7 +171,7 @@ int run_async(std::unique_ptr<PoseEngine> engine, int frames) {
     const Frame& frame = seq.frame(f);  // generated off the clock: the camera delivers it
     std::this_thread::sleep_until(start + std::chrono::microseconds(static_cast<int64_t>(f * 1e6 / kFps)));
     const Status st = async.submit(frame);
-    if (!st.ok()) return report_usage_error("demo", st.to_string().c_str());
+    if (!st.ok()) return report_failure("demo", st.to_string().c_str());
     PoseResult r;
     if (async.latest_result(&r) && r.frame_id != last_printed) {
       last_printed = r.frame_id;
@@ -190,15 +198,39 @@ int run_async(std::unique_ptr<PoseEngine> engine, int frames) {
 
 }  // namespace
 
+const CommandSpec kDemoSpec = {
+    "demo", "egopose demo [--model-dir D] [--threads N] [--frames F] [--async] [--sequence DIR] [--overlay-dir OUT]",
+    "Runs the bundled model (models/egopose_syndrill.egp when tools/make_default_model.sh has copied it\n"
+    "into the model folder, else the seeded stand-in egopose_default.egp) on a camera sequence and prints\n"
+    "the pose per frame and a summary.\n\n"
+    "  --model-dir D     where the bundled models are (default: the build's models folder)\n"
+    "  --threads N       0 (default): one per available core\n"
+    "  --frames F        how many frames (default 30)\n"
+    "  --async           the asynchronous engine, fed at 30 fps (the newest frame wins)\n"
+    "  --sequence DIR    a rendered sequence with ground truth (tools/syndrill/make_dataset.py --split\n"
+    "                    sequence --raw): errors against the truth, tracking crop on and then off\n"
+    "  --overlay-dir OUT one PNG per frame with the crop, box, pose axes and hand drawn on it\n"
+    "                    (OUT/frame_NNN.png; with --sequence OUT/tracking_on|off_NNN.png)\n\n"
+    "Exit codes: 0 ok, 1 error (the message names the file or value), 2 wrong command line.\n",
+    {"model-dir", "frames", "threads", "sequence", "overlay-dir"},
+    {"async"}};
+
 int demo_command(int argc, char** argv) {
   Args args;
-  Status st = Args::parse(argc, argv, {"model-dir", "frames", "threads", "sequence"}, {"async"}, &args);
-  int frames = 30, threads = 1;
-  if (st.ok()) st = args.get_int("frames", 30, 1, 100000, &frames);
+  if (const int code = parse_command_line(kDemoSpec, argc, argv, &args); code >= 0) return code;
+  int frames = 30, threads = 0;
+  Status st = args.get_int("frames", 30, 1, 100000, &frames);
   if (st.ok()) st = args.get_int("threads", 0, 0, kMaxSessionThreads, &threads);
-  if (st.ok() && !args.positional().empty())
-    st = invalid_argument("usage: egopose demo [--model-dir D] [--threads N] [--frames F] [--async] [--sequence DIR]");
-  if (!st.ok()) return report_usage_error("demo", st.to_string().c_str());
+  if (!st.ok()) return usage_error(kDemoSpec, st.message());
+  if (!args.positional().empty()) return usage_error(kDemoSpec, "takes no positional argument, got '" + args.positional()[0] + "'");
+  const std::string overlay_dir = args.get("overlay-dir");
+  if (!overlay_dir.empty()) {
+    if (!have_pictures()) return report_failure("demo", "--overlay-dir: this egopose was built without OpenCV");
+    if (args.has("async")) return usage_error(kDemoSpec, "--overlay-dir draws the synchronous run; leave out --async");
+    std::error_code ec;
+    std::filesystem::create_directories(overlay_dir, ec);
+    if (ec) return report_failure("demo", ("cannot create '" + overlay_dir + "': " + ec.message()).c_str());
+  }
   // The trained model (models/egopose_syndrill.egp, copied by tools/make_default_model.sh) when
   // present, else the seeded stand-in.
   const std::string dir = args.get("model-dir", EGP_DEFAULT_MODEL_DIR);
@@ -207,7 +239,7 @@ int demo_command(int argc, char** argv) {
 
   EngineOptions options;
   options.threads = threads;
-  if (args.has("sequence")) return run_truth_sequence(model_path, args.get("sequence"), options, frames);
+  if (args.has("sequence")) return run_truth_sequence(model_path, args.get("sequence"), options, frames, overlay_dir);
   std::unique_ptr<PoseEngine> engine;
   st = PoseEngine::create_from_file(model_path, options, &engine);
   if (!st.ok()) {
@@ -221,7 +253,7 @@ int demo_command(int argc, char** argv) {
               kWidth, kHeight, args.has("async") ? ", async at 30 fps" : "");
   std::printf("camera: HoloLens 2 PV intrinsics; crop %d px (focal-matched), tracking on, consistent decoding\n", crop.size);
   if (!trained) std::printf("(seeded stand-in weights: the poses mean nothing; %s is the trained model)\n", kTrainedModel);
-  return args.has("async") ? run_async(std::move(engine), frames) : run_sync(*engine, frames);
+  return args.has("async") ? run_async(std::move(engine), frames) : run_sync(*engine, frames, overlay_dir);
 }
 
 }  // namespace egp::cli

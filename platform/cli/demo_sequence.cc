@@ -5,11 +5,12 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
-#include <iterator>
 #include <sstream>
 #include <vector>
 
 #include "platform/cli/commands.h"
+#include "platform/cli/overlay_output.h"
+#include "runtime/read_file.h"
 
 namespace egp::cli {
 namespace {
@@ -50,10 +51,8 @@ Status read_truth(const std::string& dir, std::vector<TruthFrame>* out) {
 }
 
 Status read_frame(const std::string& path, std::vector<uint8_t>* pixels) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) return io_error("cannot open frame '" + path + "'");
-  pixels->assign(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
   const size_t need = static_cast<size_t>(kWidth) * kHeight * 3;
+  EGP_RETURN_IF_ERROR(read_regular_file(path, need, "frame file", pixels));
   if (pixels->size() != need)
     return invalid_argument(path + " has " + std::to_string(pixels->size()) + " bytes; a 896x504 RGB frame has " +
                             std::to_string(need));
@@ -90,7 +89,7 @@ bool in_view(const TruthFrame& truth) {
 }
 
 Status run_pass(const std::string& model_path, const std::string& dir, const std::vector<TruthFrame>& truth,
-                EngineOptions options, bool tracking) {
+                EngineOptions options, bool tracking, const std::string& overlay_dir) {
   options.tracking.enabled = tracking;
   std::unique_ptr<PoseEngine> engine;
   EGP_RETURN_IF_ERROR(PoseEngine::create_from_file(model_path, options, &engine));
@@ -105,6 +104,11 @@ Status run_pass(const std::string& model_path, const std::string& dir, const std
     frame.timestamp_ns = static_cast<int64_t>(std::llround(f / kFps * 1e9));
     PoseResult r;
     EGP_RETURN_IF_ERROR(engine->estimate(frame, &r));
+    if (!overlay_dir.empty()) {
+      const std::string path = overlay_dir + "/tracking_" + (tracking ? "on_" : "off_") +
+                               std::to_string(1000 + f).substr(1) + ".png";
+      EGP_RETURN_IF_ERROR(write_overlay(path, frame, r, engine->camera_for(kWidth, kHeight)));
+    }
     const bool view = in_view(truth[f]);
     visible += view;
     total_ms.push_back(r.timing.pre_ms + r.timing.inference_ms + r.timing.post_ms);
@@ -135,14 +139,14 @@ Status run_pass(const std::string& model_path, const std::string& dir, const std
 }  // namespace
 
 int run_truth_sequence(const std::string& model_path, const std::string& dir, const EngineOptions& options,
-                       int frames) {
+                       int frames, const std::string& overlay_dir) {
   std::vector<TruthFrame> truth;
   Status st = read_truth(dir, &truth);
   if (st.ok() && static_cast<int>(truth.size()) > frames) truth.resize(static_cast<size_t>(frames));
   std::printf("egopose demo: %s on %zu rendered 896x504 frames with ground truth (%s), HoloLens 2 PV intrinsics, "
               "consistent decoding\n", model_path.c_str(), truth.size(), dir.c_str());
-  if (st.ok()) st = run_pass(model_path, dir, truth, options, true);
-  if (st.ok()) st = run_pass(model_path, dir, truth, options, false);
+  if (st.ok()) st = run_pass(model_path, dir, truth, options, true, overlay_dir);
+  if (st.ok()) st = run_pass(model_path, dir, truth, options, false, overlay_dir);
   if (!st.ok()) return report_failure("demo", st.to_string().c_str());
   return 0;
 }

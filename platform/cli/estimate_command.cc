@@ -1,8 +1,10 @@
-// egopose estimate MODEL.egp --frame FILE --format nv12|i420|bgra|bgr|rgb --width W --height H
-//                  [--stride S] [--camera FILE] [--original] [--crop N] [--json] [--threads N]
+// egopose estimate MODEL.egp --frame FILE [--format auto|png|jpeg|nv12|i420|bgra|bgr|rgb] [--width W
+//                  --height H] [--stride S] [--camera FILE] [--original] [--crop N] [--json]
+//                  [--threads N] [--overlay OUT.png]
 //
-// One camera frame from a raw file (planes back to back, as make_frame() describes) through the
-// whole pipeline; prints the pose as text or JSON. The camera file is the original's
+// One camera frame, a PNG/JPEG image or a raw file (planes back to back, as make_frame()
+// describes), through the whole pipeline; prints the pose as text or JSON, and with --overlay
+// draws it on the frame. The camera file is the original's
 // camera_params.txt form (fx fy px py tz_scale image_scale on one line) or fx fy cx cy: with
 // the default consistent decoding it is the real camera at the frame's resolution; with
 // --original it is the 6-vector the original decoding uses verbatim.
@@ -13,15 +15,38 @@
 
 #include "platform/cli/cli_args.h"
 #include "platform/cli/commands.h"
+#include "platform/cli/overlay_output.h"
 #include "platform/engine/pose_engine.h"
 #include "runtime/read_file.h"
 
 namespace egp::cli {
 namespace {
 
-constexpr const char* kUsage =
-    "usage: egopose estimate MODEL.egp --frame FILE --format nv12|i420|bgra|bgr|rgb --width W --height H "
-    "[--stride S] [--camera FILE] [--original] [--crop N] [--json] [--threads N]";
+const CommandSpec kEstimateSpec = {
+    "estimate",
+    "egopose estimate MODEL.egp --frame FILE [--format F] [--width W --height H] [--stride S] [--camera FILE]\n"
+    "                [--original] [--crop N] [--json] [--threads N] [--overlay OUT.png]",
+    "Runs one camera frame through the whole pipeline (crop, resize, network, decoding, tracking) and\n"
+    "prints the drill's pose and the hand joints.\n\n"
+    "  --frame FILE     a PNG or JPEG image, or a raw frame: planes back to back (NV12: Y then UV;\n"
+    "                   I420: Y, U, V; packed BGRA/BGR/RGB rows)\n"
+    "  --format F       auto (default: png/jpeg by the file name, else raw needs a format), png, jpeg,\n"
+    "                   nv12, i420, bgra, bgr, rgb\n"
+    "  --width/--height the raw frame's size (images carry their own)\n"
+    "  --stride S       bytes per luma/packed row of a raw frame (default: tightly packed)\n"
+    "  --camera FILE    fx fy cx cy [tz_scale image_scale] of the real camera at the frame's size\n"
+    "                   (default: the HoloLens 2 PV camera, scaled); with --original the 6-vector\n"
+    "                   fx fy px py tz_scale image_scale that the original decoding uses verbatim\n"
+    "  --original       the original workstation decoding (centre crop of S, training camera)\n"
+    "  --crop N         square crop side in frame pixels (default: focal-matched)\n"
+    "  --json           one JSON object: score, rotation (rad), translation (m), box (px), hand (m),\n"
+    "                   crop, timing_ms, the 24-byte message in hex\n"
+    "  --threads N      0 (default): one per available core\n"
+    "  --overlay OUT    also write the frame with the crop, box, pose axes (X red, Y green, Z blue,\n"
+    "                   100 mm) and hand skeleton drawn on it, as PNG (or JPEG by the name)\n\n"
+    "Exit codes: 0 ok, 1 error (the message names the file or value), 2 wrong command line.\n",
+    {"frame", "format", "width", "height", "stride", "camera", "threads", "crop", "overlay"},
+    {"json", "original"}};
 
 std::string num(double v) {
   if (!std::isfinite(v)) return "null";
@@ -80,37 +105,50 @@ void print_text(const PoseResult& r) {
 
 int estimate_command(int argc, char** argv) {
   Args args;
-  Status st = Args::parse(argc, argv, {"frame", "format", "width", "height", "stride", "camera", "threads", "crop"},
-                          {"json", "original"}, &args);
-  int width = 0, height = 0, stride = 0, threads = 1, crop = 0;
-  if (st.ok() && (args.positional().size() != 1 || !args.has("frame") || !args.has("format") || !args.has("width") ||
-                  !args.has("height")))
-    st = invalid_argument(kUsage);
-  if (st.ok()) st = args.get_int("width", 0, 1, kMaxFrameSide, &width);
+  if (const int code = parse_command_line(kEstimateSpec, argc, argv, &args); code >= 0) return code;
+  if (args.positional().size() != 1 || !args.has("frame")) return usage_error(kEstimateSpec, "needs one MODEL.egp and --frame");
+  const std::string frame_path = args.get("frame"), format_name = args.get("format", "auto");
+  const bool image = format_name == "png" || format_name == "jpeg" || format_name == "jpg" ||
+                     (format_name == "auto" && is_image_file_name(frame_path));
+  PixelFormat format = PixelFormat::kNv12;
+  if (!image) {
+    if (format_name == "auto")
+      return usage_error(kEstimateSpec, "--format auto knows .png/.jpg/.jpeg; a raw frame '" + frame_path +
+                                            "' needs --format nv12|i420|bgra|bgr|rgb");
+    if (!parse_pixel_format(format_name, &format))
+      return usage_error(kEstimateSpec, "--format must be auto, png, jpeg, nv12, i420, bgra, bgr or rgb, got '" +
+                                            format_name + "'");
+    if (!args.has("width") || !args.has("height")) return usage_error(kEstimateSpec, "a raw frame needs --width and --height");
+  }
+  int width = 0, height = 0, stride = 0, threads = 0, crop = 0;
+  Status st = args.get_int("width", 0, 1, kMaxFrameSide, &width);
   if (st.ok()) st = args.get_int("height", 0, 1, kMaxFrameSide, &height);
   if (st.ok()) st = args.get_int("stride", 0, 0, 4 * kMaxFrameSide, &stride);
   if (st.ok()) st = args.get_int("threads", 0, 0, kMaxSessionThreads, &threads);
   if (st.ok()) st = args.get_int("crop", 0, 0, kMaxFrameSide, &crop);
-  PixelFormat format = PixelFormat::kNv12;
-  if (st.ok() && !parse_pixel_format(args.get("format"), &format))
-    st = invalid_argument("--format must be nv12, i420, bgra, bgr or rgb, got '" + args.get("format") + "'");
-  if (!st.ok()) return report_usage_error("estimate", st.to_string().c_str());
+  if (!st.ok()) return usage_error(kEstimateSpec, st.message());
+  if (args.has("overlay") && !have_pictures())
+    return report_failure("estimate", "--overlay: this egopose was built without OpenCV, which draws the overlay");
 
-  // The frame file must be exactly the size its format, dimensions and stride describe.
   std::vector<uint8_t> pixels;
-  size_t need = 0;
-  st = contiguous_frame_bytes(format, width, height, stride, &need);
-  // Never more than the frame needs (+1 to see "too long"): /dev/zero or a huge file cannot exhaust memory.
-  if (st.ok()) st = read_regular_file(args.get("frame"), need, "frame file", &pixels);
-  const std::string layout = "a " + std::to_string(width) + "x" + std::to_string(height) + " " +
-                             pixel_format_name(format) + " frame" +
-                             (stride ? " with stride " + std::to_string(stride) : std::string()) + " has " +
-                             std::to_string(need);
-  if (st.code() == StatusCode::kInvalidArgument) st = invalid_argument(st.message() + "; " + layout);
-  if (st.ok() && pixels.size() != need)
-    st = invalid_argument("frame file '" + args.get("frame") + "' has " + std::to_string(pixels.size()) + " bytes; " + layout);
   Frame frame;
-  if (st.ok()) st = make_frame(format, width, height, stride, pixels.data(), pixels.size(), &frame);
+  if (image) {
+    st = read_image_frame(frame_path, &pixels, &frame);
+  } else {
+    // The frame file must be exactly the size its format, dimensions and stride describe.
+    size_t need = 0;
+    st = contiguous_frame_bytes(format, width, height, stride, &need);
+    // Never more than the frame needs (+1 to see "too long"): /dev/zero or a huge file cannot exhaust memory.
+    if (st.ok()) st = read_regular_file(frame_path, need, "frame file", &pixels);
+    const std::string layout = "a " + std::to_string(width) + "x" + std::to_string(height) + " " +
+                               pixel_format_name(format) + " frame" +
+                               (stride ? " with stride " + std::to_string(stride) : std::string()) + " has " +
+                               std::to_string(need);
+    if (st.code() == StatusCode::kInvalidArgument) st = invalid_argument(st.message() + "; " + layout);
+    if (st.ok() && pixels.size() != need)
+      st = invalid_argument("frame file '" + frame_path + "' has " + std::to_string(pixels.size()) + " bytes; " + layout);
+    if (st.ok()) st = make_frame(format, width, height, stride, pixels.data(), pixels.size(), &frame);
+  }
 
   EngineOptions options;
   options.threads = threads;
@@ -133,12 +171,15 @@ int estimate_command(int argc, char** argv) {
   }
   PoseResult result;
   if (st.ok()) st = engine->estimate(frame, &result);
+  if (st.ok() && args.has("overlay"))
+    st = write_overlay(args.get("overlay"), frame, result, engine->camera_for(frame.width, frame.height));
   if (!st.ok()) return report_failure("estimate", st.to_string().c_str());
   if (args.has("json")) {
     print_json(result);
   } else {
     print_text(result);
   }
+  if (args.has("overlay")) std::fprintf(args.has("json") ? stderr : stdout, "overlay    wrote %s\n", args.get("overlay").c_str());
   return 0;
 }
 

@@ -11,7 +11,7 @@ namespace {
 
 void print_usage() {
   std::printf(
-      "usage: egopose <command> [arguments]\n"
+      "usage: egopose <command> [arguments]     (egopose <command> --help: its options; egopose --version)\n"
       "  convert MODEL.onnx -o MODEL.egp [--dump]     ONNX export -> .egp graph (workstation)\n"
       "  run MODEL.egp --input X.npy --output-dir D [--threads N]\n"
       "                                               write D/<output>.npy for every output;\n"
@@ -33,6 +33,10 @@ int main(int argc, char** argv) {
   if (argc < 2 || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h") || !std::strcmp(argv[1], "help")) {
     print_usage();
     return argc < 2 ? 2 : 0;
+  }
+  if (!std::strcmp(argv[1], "--version")) {
+    std::printf("egopose %s (git %s)\n", EGP_VERSION_STRING, EGP_GIT_HASH);
+    return 0;
   }
   const char* command = argv[1];
   if (!std::strcmp(command, "convert")) {

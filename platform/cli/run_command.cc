@@ -57,19 +57,34 @@ int report_failure(const char* command, const char* message) {
   return 1;
 }
 
-int report_usage_error(const char* command, const char* message) {
-  report_failure(command, message);
-  return 2;
-}
+const CommandSpec kRunSpec = {
+    "run", "egopose run MODEL.egp --input X.npy --output-dir D [--threads N]",
+    "Runs the network once on a tensor and writes every output as D/<name>.npy, in its ONNX shape\n"
+    "and layout (NCHW for image-like outputs), float32.\n\n"
+    "  --input X.npy      the network input: NCHW (1,3,S,S) as exported, or NHWC (1,S,S,3); ImageNet-\n"
+    "                     normalised RGB. It must be finite: NaN or Inf is an error (exit 1).\n"
+    "  --output-dir D     created if missing\n"
+    "  --threads N        0 (default): one per available core; more than the cores are capped\n\n"
+    "Outputs of the HMD-EgoPose network at S = 256 (N = 12276 anchors; 49104 at 512):\n"
+    "  feat1..feat5       (1,64,S/8,S/8) .. (1,64,S/128,S/128)  BiFPN features P3..P7\n"
+    "  regression         (1,N,4)   box deltas (ty, tx, th, tw) against the anchor\n"
+    "  classification     (1,N,1)   drill score, after the sigmoid\n"
+    "  rotation           (1,N,3)   axis-angle vector / pi (multiply by pi for radians)\n"
+    "  translation_raw    (1,N,3)   (dx, dy) in units of the level's stride, depth in metres\n"
+    "  hand               (1,N,63)  21 joints x (x, y, z), camera frame, metres\n"
+    "Anchor n = level offset + (row * W + col) * 9 + a, levels P3..P7 (docs/network.md).\n\n"
+    "Exit codes: 0 ok, 1 error (the message names the file or value), 2 wrong command line.\n",
+    {"input", "output-dir", "threads"},
+    {}};
 
 int run_command(int argc, char** argv) {
   Args args;
-  Status st = Args::parse(argc, argv, {"input", "output-dir", "threads"}, {}, &args);
-  int threads = 1;
-  if (st.ok()) st = args.get_int("threads", 0, 0, kMaxSessionThreads, &threads);
-  if (st.ok() && (args.positional().size() != 1 || !args.has("input") || !args.has("output-dir")))
-    st = invalid_argument("usage: egopose run MODEL.egp --input X.npy --output-dir D [--threads N]");
-  if (!st.ok()) return report_usage_error("run", st.to_string().c_str());
+  if (const int code = parse_command_line(kRunSpec, argc, argv, &args); code >= 0) return code;
+  int threads = 0;
+  Status st = args.get_int("threads", 0, 0, kMaxSessionThreads, &threads);
+  if (!st.ok()) return usage_error(kRunSpec, st.message());
+  if (args.positional().size() != 1 || !args.has("input") || !args.has("output-dir"))
+    return usage_error(kRunSpec, "needs one MODEL.egp, --input and --output-dir");
   std::unique_ptr<Model> model;
   std::unique_ptr<Session> session;
   st = Model::load_file(args.positional()[0], &model);

@@ -74,6 +74,39 @@ egp_add_cli_test(NAME cli_estimate_usage EXIT 2 COMMAND estimate model.egp --fra
   MATCH "unknown option '--bogus'")
 egp_add_cli_test(NAME cli_run_usage EXIT 2 COMMAND run model.egp MATCH "usage: egopose run")
 
+# One convention for every subcommand: --help (or -h) prints its usage to stdout with exit 0, a
+# wrong command line exits 2, and --version names the version and commit.
+set(cli_commands run bench estimate demo)
+if(EGP_BUILD_CONVERTER)
+  list(APPEND cli_commands convert)
+endif()
+foreach(command IN LISTS cli_commands)
+  egp_add_cli_test(NAME cli_help_${command} EXIT 0 COMMAND ${command} --help MATCH "^usage: egopose ${command} .*Exit codes: 0 ok")
+  egp_add_cli_test(NAME cli_h_${command} EXIT 0 COMMAND ${command} -h MATCH "^usage: egopose ${command} ")
+  egp_add_cli_test(NAME cli_unknown_option_${command} EXIT 2 COMMAND ${command} --no-such-option
+    MATCH "egopose ${command}: unknown option '--no-such-option'.*usage: egopose ${command}")
+endforeach()
+egp_add_cli_test(NAME cli_version EXIT 0 COMMAND --version MATCH "^egopose [0-9]+\\.[0-9]+\\.[0-9]+ \\(git ([0-9a-f]+|unknown)\\)")
+egp_add_cli_test(NAME cli_run_help_outputs EXIT 0 COMMAND run --help
+  MATCH "regression +\\(1,N,4\\).*classification +\\(1,N,1\\).*rotation +\\(1,N,3\\).*translation_raw +\\(1,N,3\\).*hand +\\(1,N,63\\)")
+
+# Pictures: the overlay of a raw frame as PNG, then that PNG as the frame (--format auto).
+if(TARGET egp_overlay)
+  egp_add_cli_test(NAME cli_estimate_overlay EXIT 0 SECONDS 60 FIXTURES platform_inputs
+    COMMAND ${EGP_EST} --width 896 --overlay ${CMAKE_CURRENT_BINARY_DIR}/estimate_overlay.png
+    MATCH "overlay +wrote .*estimate_overlay.png")
+  set_tests_properties(cli_estimate_overlay PROPERTIES FIXTURES_SETUP estimate_overlay)
+  egp_add_cli_test(NAME cli_estimate_png_frame EXIT 0 SECONDS 60 FIXTURES "platform_inputs;estimate_overlay"
+    COMMAND estimate ${I}/pose_test_graph.egp --frame ${CMAKE_CURRENT_BINARY_DIR}/estimate_overlay.png --json
+    MATCH "\"crop\": \\[[0-9]+, [0-9]+, 367\\]")
+  egp_add_cli_test(NAME cli_estimate_raw_needs_format EXIT 2 FIXTURES platform_inputs
+    COMMAND estimate ${I}/pose_test_graph.egp --frame ${I}/frame_896x504.nv12 --width 896 --height 504
+    MATCH "needs --format nv12")
+  egp_add_cli_test(NAME cli_estimate_bad_image EXIT 1 FIXTURES platform_inputs
+    COMMAND estimate ${I}/pose_test_graph.egp --frame ${I}/camera_params_nan.txt --format png
+    MATCH "camera_params_nan.txt' is not a PNG or JPEG image")
+endif()
+
 # Bad inputs (write_bad_inputs.cc): each fails with exit 1 and a message naming the file or the
 # value, well within SECONDS (a hang or an unbounded read would time out or abort).
 add_executable(egp_write_bad_inputs write_bad_inputs.cc ../support/egp_builder.cc ../support/tiny_graphs.cc)
