@@ -100,6 +100,31 @@ TEST_CASE("camera: at the edges of the sane range the pose stays finite, in the 
   CHECK(detected > 0);  // the bias makes detections: the checks above did run on real poses
 }
 
+TEST_CASE("engine: a pose that is not finite in float32 is never reported as detected") {
+  test::PoseGraphOptions g;
+  g.score_bias = 0.5f;
+  g.depth_bias = 1e36f;  // finite raw outputs and a camera in range, but Tz = 1e39 m overflows float32
+  const std::vector<uint8_t> file = test::pose_test_graph(g);
+  std::unique_ptr<PoseEngine> engine;
+  REQUIRE(PoseEngine::create_from_buffer(file.data(), file.size(), EngineOptions(), &engine).ok());
+  CameraIntrinsics camera = hololens2_pv_camera();
+  camera.tz_scale = kMaxTzScale;
+  REQUIRE(engine->set_camera(camera).ok());
+  test::OwnedFrame f = make_frame(91);
+  PoseResult r;
+  REQUIRE(engine->estimate(f.frame, &r).ok());
+  CHECK_FALSE(r.detected);
+  CHECK(engine->detections().empty());
+  for (uint8_t b : encode_pose_message(r)) CHECK(b == 0);
+  // The same graph without the overflow detects: the scores did pass the threshold.
+  g.depth_bias = 0.0f;
+  const std::vector<uint8_t> ok_file = test::pose_test_graph(g);
+  REQUIRE(PoseEngine::create_from_buffer(ok_file.data(), ok_file.size(), EngineOptions(), &engine).ok());
+  REQUIRE(engine->set_camera(camera).ok());
+  REQUIRE(engine->estimate(f.frame, &r).ok());
+  CHECK(r.detected);
+}
+
 TEST_CASE("pose message: a non-finite pose is sent as 24 zero bytes, never as inf or NaN") {
   PoseResult r;
   r.detected = true;

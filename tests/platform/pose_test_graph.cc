@@ -69,7 +69,7 @@ std::vector<uint8_t> pose_test_graph(const PoseGraphOptions& o) {
       if (h == 1)
         for (float& v : bias) v += o.score_bias;
       if (h == 3)  // depth around 0.5 m
-        for (int a = 0; a < 9; ++a) bias[static_cast<size_t>(3 * a + 2)] += 0.5f;
+        for (int a = 0; a < 9; ++a) bias[static_cast<size_t>(3 * a + 2)] += 0.5f + o.depth_bias;
       if (h == 4)  // joint depth around 0.45 m
         for (int j = 0; j < 9 * 21; ++j) bias[static_cast<size_t>(3 * j + 2)] += 0.45f;
       const int bi = b.add_buffer(bias);

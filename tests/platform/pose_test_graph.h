@@ -18,6 +18,7 @@ struct PoseGraphOptions {
   bool short_head = false;   // the regression head misses its P7 level: wrong N
   bool non_square = false;   // input [1,S,2S,3]
   float score_bias = 0.0f;   // added before the sigmoid: > 0 makes more anchors pass 0.5
+  float depth_bias = 0.0f;   // added to every raw depth: 1e36 makes a pose that is inf in float32
 };
 
 std::vector<uint8_t> pose_test_graph(const PoseGraphOptions& options = PoseGraphOptions());
