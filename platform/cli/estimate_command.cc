@@ -100,15 +100,17 @@ int estimate_command(int argc, char** argv) {
   std::vector<uint8_t> pixels;
   size_t need = 0;
   st = contiguous_frame_bytes(format, width, height, stride, &need);
-  // Never more than the frame needs (+1 to see "too long"): /dev/zero or a huge file cannot exhaust memory.
-  if (st.ok()) st = read_regular_file(args.get("frame"), need, "frame file", &pixels);
-  const std::string layout = "a " + std::to_string(width) + "x" + std::to_string(height) + " " +
-                             pixel_format_name(format) + " frame" +
-                             (stride ? " with stride " + std::to_string(stride) : std::string()) + " has " +
-                             std::to_string(need);
-  if (st.code() == StatusCode::kInvalidArgument) st = invalid_argument(st.message() + "; " + layout);
-  if (st.ok() && pixels.size() != need)
-    st = invalid_argument("frame file '" + args.get("frame") + "' has " + std::to_string(pixels.size()) + " bytes; " + layout);
+  if (st.ok()) {
+    const std::string layout = "a " + std::to_string(width) + "x" + std::to_string(height) + " " +
+                               pixel_format_name(format) + " frame" +
+                               (stride ? " with stride " + std::to_string(stride) : std::string()) + " has " +
+                               std::to_string(need);
+    // Never more than the frame needs (+1 to see "too long"): /dev/zero or a huge file cannot exhaust memory.
+    st = read_regular_file(args.get("frame"), need, "frame file", &pixels);
+    if (st.code() == StatusCode::kInvalidArgument) st = invalid_argument(st.message() + "; " + layout);
+    if (st.ok() && pixels.size() != need)
+      st = invalid_argument("frame file '" + args.get("frame") + "' has " + std::to_string(pixels.size()) + " bytes; " + layout);
+  }
   Frame frame;
   if (st.ok()) st = make_frame(format, width, height, stride, pixels.data(), pixels.size(), &frame);
 
