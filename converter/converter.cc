@@ -11,7 +11,6 @@
 #include "runtime/arena_plan.h"
 #include "runtime/format/egp_generated.h"
 #include "runtime/format/file_header.h"
-#include "runtime/model.h"
 
 namespace egp {
 
@@ -40,7 +39,8 @@ Status convert_onnx_to_bytes(const ConvertOptions& options, std::vector<uint8_t>
   if (options.dump) report->dump = convert::dump_graph(graph);
 
   convert::EmitStats stats;
-  EGP_RETURN_IF_ERROR(convert::build_egp_file(graph, kProducer, egp_file, &stats));
+  const Status emitted = convert::build_egp_file(graph, kProducer, egp_file, &stats);
+  if (!emitted.ok()) return Status(emitted.code(), options.input_path + ": " + emitted.message());
   report->egp_op_counts = convert::count_ops(graph);
   for (const auto& c : report->egp_op_counts) report->egp_op_count += c.second;
   report->tensor_count = stats.tensor_count;
@@ -49,13 +49,6 @@ Status convert_onnx_to_bytes(const ConvertOptions& options, std::vector<uint8_t>
   report->graph_bytes = stats.graph_bytes;
   report->weights_bytes = stats.weights_bytes;
   report->egp_file_bytes = egp_file->size();
-
-  // One gate: the converter never writes what the runtime's loader would reject.
-  std::unique_ptr<Model> loaded;
-  const Status load_status = Model::load_buffer(egp_file->data(), egp_file->size(), &loaded);
-  if (!load_status.ok())
-    return Status(load_status.code(), options.input_path + ": the converted graph fails the runtime's load checks, "
-                                      "nothing written: " + load_status.message());
 
   // The runtime's own plan (all outputs requested), so the figure matches what Session needs.
   const fb::Model* model = fb::GetModel(egp_file->data() + kFileHeaderSize);

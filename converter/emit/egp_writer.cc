@@ -9,6 +9,7 @@
 
 #include "runtime/format/egp_generated.h"
 #include "runtime/format/file_header.h"
+#include "runtime/model.h"
 
 namespace egp::convert {
 namespace {
@@ -253,7 +254,15 @@ class Writer {
 Status build_egp_file(const Graph& graph, const std::string& producer, std::vector<uint8_t>* file, EmitStats* stats) {
   if (!graph.nhwc) return internal_error("build_egp_file needs the NHWC graph (run convert_to_nhwc)");
   *stats = EmitStats();
-  return Writer(graph, stats).build(producer, file);
+  EGP_RETURN_IF_ERROR(Writer(graph, stats).build(producer, file));
+  // One gate: the converter never emits what the runtime's loader would reject.
+  std::unique_ptr<Model> loaded;
+  const Status load = Model::load_buffer(file->data(), file->size(), &loaded);
+  if (!load.ok()) {
+    file->clear();
+    return Status(load.code(), "the converted graph fails the runtime's load checks, nothing written: " + load.message());
+  }
+  return Status::ok_status();
 }
 
 Status write_file_atomically(const std::string& path, const std::vector<uint8_t>& bytes) {

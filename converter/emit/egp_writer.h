@@ -19,7 +19,8 @@ struct EmitStats {
   int deduplicated_buffers = 0;  // weight references that reused an identical buffer
 };
 
-// Fails, naming the node, if any op has no egp form.
+// Fails, naming the node, if any op has no egp form, and when the runtime's loader (Model::load)
+// would reject the file: what this returns always loads.
 Status build_egp_file(const Graph& graph, const std::string& producer, std::vector<uint8_t>* file, EmitStats* stats);
 
 // Writes to `path`.tmp and renames, so a failure never leaves a partial `path` behind.
