@@ -3,6 +3,12 @@
 # ../shared/reference/env-notes.md), and OpenCV's config lives only in the huge libopencv-dev,
 # so those are found by path. A cross build adds its arm64 prefix through CMAKE_FIND_ROOT_PATH.
 
+if(WIN32)
+  include(${CMAKE_CURRENT_LIST_DIR}/windows-dependencies.cmake)
+  return()
+endif()
+set(EGP_HAVE_OPENCV ON)
+
 function(egp_find_library target header lib_name)
   find_path(${target}_INCLUDE_DIR ${header} PATH_SUFFIXES ${ARGN})
   find_library(${target}_LIBRARY ${lib_name})

@@ -1,0 +1,54 @@
+# The dependencies of a Windows build (dependencies.cmake includes this when WIN32): XNNPACK,
+# pthreadpool, cpuinfo and clog as static libraries, and the header-only Eigen, flatbuffers and
+# doctest, all from the prefix tools/build_windows_deps.sh makes (EGP_WINDOWS_PREFIX; tools/build.sh
+# passes it). There is no OpenCV for Windows here: what needs it (the pre-processing twin and its
+# tests, the pre-processing benchmark) is left out and named at configure time.
+set(EGP_WINDOWS_PREFIX "${EGP_WINDOWS_PREFIX}" CACHE PATH "tools/build_windows_deps.sh's prefix for this flavour")
+if(NOT EXISTS "${EGP_WINDOWS_PREFIX}/.complete")
+  message(FATAL_ERROR "egopose: no Windows dependencies in EGP_WINDOWS_PREFIX='${EGP_WINDOWS_PREFIX}'; "
+                      "run tools/setup_windows.sh (tools/build.sh windows-arm64|windows-x64 does)")
+endif()
+
+function(egp_windows_static_library target lib_name)
+  add_library(egp::${target} STATIC IMPORTED)
+  set_target_properties(egp::${target} PROPERTIES
+    IMPORTED_LOCATION "${EGP_WINDOWS_PREFIX}/lib/lib${lib_name}.a"
+    INTERFACE_INCLUDE_DIRECTORIES "${EGP_WINDOWS_PREFIX}/include")
+endfunction()
+egp_windows_static_library(clog clog)
+egp_windows_static_library(cpuinfo cpuinfo)
+egp_windows_static_library(pthreadpool pthreadpool)
+egp_windows_static_library(xnnpack XNNPACK)
+set_property(TARGET egp::cpuinfo APPEND PROPERTY INTERFACE_LINK_LIBRARIES egp::clog)
+set_property(TARGET egp::xnnpack APPEND PROPERTY INTERFACE_LINK_LIBRARIES egp::pthreadpool egp::cpuinfo egp::clog)
+
+function(egp_windows_header_library target include_dir)
+  add_library(${target} INTERFACE IMPORTED)
+  set_target_properties(${target} PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${include_dir}")
+endfunction()
+egp_windows_header_library(Eigen3::Eigen "${EGP_WINDOWS_PREFIX}/include/eigen3")
+egp_windows_header_library(flatbuffers::flatbuffers "${EGP_WINDOWS_PREFIX}/include")
+egp_windows_header_library(doctest::doctest "${EGP_WINDOWS_PREFIX}/include")
+# doctest_discover_tests() (tests/CMakeLists.txt's include(doctest)) comes from the host's package.
+find_file(EGP_DOCTEST_MODULE doctest.cmake PATHS /usr/lib/cmake/doctest NO_DEFAULT_PATH NO_CMAKE_FIND_ROOT_PATH)
+if(EGP_DOCTEST_MODULE)
+  get_filename_component(dir "${EGP_DOCTEST_MODULE}" DIRECTORY)
+  list(APPEND CMAKE_MODULE_PATH "${dir}")
+endif()
+
+find_package(Threads REQUIRED)
+find_program(EGP_FLATC flatc REQUIRED)
+set(EGP_HAVE_OPENCV OFF)
+message(STATUS "egopose: Windows build without OpenCV: no egp_pre_opencv_ref, no pre-processing twin tests, no bench")
+
+# Windows 10 and later (HoloLens 2 runs Windows Holographic, a Windows 10/11): the mingw-w64
+# headers declare the Win10 calls the app container allows (VirtualAllocFromApp, GetSystemInfo)
+# only from this version on.
+target_compile_definitions(egp_options INTERFACE _WIN32_WINNT=0x0A00)
+
+# EGP_WINDOWS_APP: compile egopose for a UWP app container. The mingw-w64 headers then declare
+# only what WINAPI_FAMILY_APP allows, so a desktop-only call in the library fails the build.
+option(EGP_WINDOWS_APP "Compile for a UWP app container (WINAPI_FAMILY_APP)" OFF)
+if(EGP_WINDOWS_APP)
+  target_compile_definitions(egp_options INTERFACE WINAPI_FAMILY=WINAPI_FAMILY_APP)
+endif()
