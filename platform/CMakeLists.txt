@@ -8,8 +8,10 @@ add_library(egp_pre STATIC pre/frame.cc pre/preprocess.cc)
 target_link_libraries(egp_pre PUBLIC egp_options egp_status)
 
 # Its reference twin from stock OpenCV calls: tests and the benchmark only, never the device.
-add_library(egp_pre_opencv_ref STATIC pre/preprocess_ref_opencv.cc)
-target_link_libraries(egp_pre_opencv_ref PUBLIC egp_pre egp::opencv_imgproc)
+if(EGP_HAVE_OPENCV)
+  add_library(egp_pre_opencv_ref STATIC pre/preprocess_ref_opencv.cc)
+  target_link_libraries(egp_pre_opencv_ref PUBLIC egp_pre egp::opencv_imgproc)
+endif()
 
 # Anchors, camera/decoding parameters, box/pose/hand decoding and NMS.
 add_library(egp_post STATIC post/anchors.cc post/camera.cc post/decoder.cc)
@@ -25,13 +27,26 @@ target_link_libraries(egp_engine PUBLIC egp_runtime egp_pre egp_post egp_trackin
 
 # The C ABI (egopose.h): a static library for C/C++ callers in this build, and a shared one
 # (libegopose.so / egopose.dll) for P/Invoke.
-add_library(egp_capi STATIC capi/egopose_capi.cc)
+add_library(egp_capi STATIC capi/egopose_capi.cc capi/egopose_version.cc)
 target_link_libraries(egp_capi PUBLIC egp_engine)
-add_library(egopose_shared SHARED capi/egopose_capi.cc)
+target_compile_definitions(egp_capi PUBLIC EGOPOSE_STATIC=1)
+add_library(egopose_shared SHARED capi/egopose_capi.cc capi/egopose_version.cc)
 target_link_libraries(egopose_shared PRIVATE egp_engine)
 target_compile_definitions(egopose_shared PRIVATE EGOPOSE_BUILDING_DLL=1)
 set_target_properties(egopose_shared PROPERTIES OUTPUT_NAME egopose CXX_VISIBILITY_PRESET hidden
                       VISIBILITY_INLINES_HIDDEN ON)
+# egopose_version(): the version, the commit at configure time and which XNNPACK is linked.
+execute_process(COMMAND git rev-parse --short HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                OUTPUT_VARIABLE EGP_GIT_HASH OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(WIN32)
+  set(EGP_XNNPACK_BUILD "XNNPACK ae108ef (source build, C kernels)")
+  # <build dir>/egopose.dll, not mingw's default platform/libegopose.dll.
+  set_target_properties(egopose_shared PROPERTIES PREFIX "" RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+else()
+  set(EGP_XNNPACK_BUILD "XNNPACK ae108ef (Debian libxnnpack0)")
+endif()
+set_source_files_properties(capi/egopose_version.cc PROPERTIES COMPILE_DEFINITIONS
+  "EGP_VERSION_STRING=\"${PROJECT_VERSION}\";EGP_GIT_HASH=\"${EGP_GIT_HASH}\";EGP_XNNPACK_BUILD=\"${EGP_XNNPACK_BUILD}\"")
 if(CMAKE_SYSTEM_NAME STREQUAL "Linux" OR CMAKE_SYSTEM_NAME STREQUAL "Android")
   # Only the egopose_* entry points: nothing from the static libraries linked in.
   target_link_options(egopose_shared PRIVATE -Wl,--exclude-libs,ALL)

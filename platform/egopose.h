@@ -25,11 +25,15 @@
 #include <stddef.h>
 #include <stdint.h>
 
+/* egopose.dll exports the functions (EGOPOSE_BUILDING_DLL) and its users import them; code that
+ * links the static library instead defines EGOPOSE_STATIC. */
 #if defined(_WIN32)
 #if defined(EGOPOSE_BUILDING_DLL)
 #define EGOPOSE_API __declspec(dllexport)
-#else
+#elif defined(EGOPOSE_STATIC)
 #define EGOPOSE_API
+#else
+#define EGOPOSE_API __declspec(dllimport)
 #endif
 #else
 #define EGOPOSE_API __attribute__((visibility("default")))
@@ -129,6 +133,10 @@ typedef struct egopose_stats {
 
 /* Version and messages. Thread-safe; the strings are static. */
 EGOPOSE_API int32_t egopose_api_version(void);
+/* One line for the app's log: library version, git commit, the kernels' ISA in use, the XNNPACK
+ * build and the CPU features it dispatches on, e.g. "egopose 0.1.0 (git 1a2b3c4); kernels neon;
+ * XNNPACK ae108ef (source build, C kernels); cpu neon fp16arith dot". Thread-safe; static string. */
+EGOPOSE_API const char* egopose_version(void);
 EGOPOSE_API const char* egopose_status_string(egopose_status_t status);
 
 /* Fill a struct with defaults and its struct_size. Thread-safe. Null is ignored. */
