@@ -3,7 +3,24 @@
 #include <cstdio>
 #include <cstring>
 
+#if defined(_WIN32)
+#include <windows.h>
+#include <psapi.h>
+#endif
+
 namespace egp {
+
+#if defined(_WIN32) && !(defined(WINAPI_FAMILY) && WINAPI_FAMILY == WINAPI_FAMILY_APP)
+// The working set is Windows' resident set (K32GetProcessMemoryInfo lives in kernel32).
+size_t peak_rss_bytes() {
+  PROCESS_MEMORY_COUNTERS c{};
+  return K32GetProcessMemoryInfo(GetCurrentProcess(), &c, sizeof(c)) ? c.PeakWorkingSetSize : 0;
+}
+size_t current_rss_bytes() {
+  PROCESS_MEMORY_COUNTERS c{};
+  return K32GetProcessMemoryInfo(GetCurrentProcess(), &c, sizeof(c)) ? c.WorkingSetSize : 0;
+}
+#else
 namespace {
 
 size_t read_status_kb(const char* key) {
@@ -31,5 +48,6 @@ size_t read_status_kb(const char* key) {
 
 size_t peak_rss_bytes() { return read_status_kb("VmHWM:") * 1024; }
 size_t current_rss_bytes() { return read_status_kb("VmRSS:") * 1024; }
+#endif
 
 }  // namespace egp

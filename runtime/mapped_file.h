@@ -1,5 +1,5 @@
-// A read-only view of a whole file: mmap where the OS has it, otherwise the file read into an
-// aligned heap block. Weights stay in clean, droppable pages this way.
+// A read-only view of a whole file: mmap (POSIX) or a file mapping (Windows), elsewhere the file
+// read into an aligned heap block. Weights stay in clean, droppable pages this way.
 #pragma once
 
 #include <cstddef>

@@ -16,6 +16,9 @@
 #include <sys/mman.h>
 #include <unistd.h>
 #define EGP_TEST_HAVE_MMAP 1
+#elif defined(_WIN32)
+#include <windows.h>
+#define EGP_TEST_HAVE_MMAP 1  // VirtualAlloc + VirtualProtect play mmap + mprotect
 #else
 #define EGP_TEST_HAVE_MMAP 0
 #endif
@@ -34,15 +37,30 @@ class GuardedBuffer {
 
   explicit GuardedBuffer(size_t count) : count_(count) {
 #if EGP_TEST_HAVE_MMAP
+#if defined(_WIN32)
+    SYSTEM_INFO info;
+    GetSystemInfo(&info);
+    page_ = info.dwPageSize;
+#else
     page_ = static_cast<size_t>(sysconf(_SC_PAGESIZE));
+#endif
     const size_t bytes = count * sizeof(float);
     const size_t body = (bytes + page_ - 1) / page_ * page_;
     map_bytes_ = body + 2 * page_;
+#if defined(_WIN32)
+    void* base = VirtualAlloc(nullptr, map_bytes_, MEM_RESERVE | MEM_COMMIT, PAGE_READWRITE);
+    REQUIRE(base != nullptr);
+    map_ = static_cast<unsigned char*>(base);
+    DWORD old = 0;
+    REQUIRE(VirtualProtect(map_, page_, PAGE_NOACCESS, &old));
+    REQUIRE(VirtualProtect(map_ + page_ + body, page_, PAGE_NOACCESS, &old));
+#else
     void* base = mmap(nullptr, map_bytes_, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
     REQUIRE((base != MAP_FAILED));
     map_ = static_cast<unsigned char*>(base);
     REQUIRE(mprotect(map_, page_, PROT_NONE) == 0);
     REQUIRE(mprotect(map_ + page_ + body, page_, PROT_NONE) == 0);
+#endif
     data_ = reinterpret_cast<float*>(map_ + page_ + (body - bytes));
 #else
     storage_.resize(count);
@@ -56,7 +74,9 @@ class GuardedBuffer {
   GuardedBuffer(const GuardedBuffer&) = delete;
   GuardedBuffer& operator=(const GuardedBuffer&) = delete;
   ~GuardedBuffer() {
-#if EGP_TEST_HAVE_MMAP
+#if EGP_TEST_HAVE_MMAP && defined(_WIN32)
+    VirtualFree(map_, 0, MEM_RELEASE);
+#elif EGP_TEST_HAVE_MMAP
     munmap(map_, map_bytes_);
 #endif
   }

@@ -5,6 +5,10 @@
 #include <cstdlib>
 #include <new>
 
+#if defined(_WIN32)
+#include <malloc.h>
+#endif
+
 namespace {
 std::atomic<uint64_t> g_news{0};
 thread_local uint64_t t_news = 0;
@@ -17,7 +21,19 @@ void* counted_alloc(size_t n, size_t align) {
   ++g_news;
   ++t_news;
   if (align <= alignof(std::max_align_t)) return std::malloc(n ? n : 1);
+#if defined(_WIN32)
+  return _aligned_malloc(n ? n : 1, align);  // the Windows CRTs have no aligned_alloc
+#else
   return std::aligned_alloc(align, (n + align - 1) / align * align);
+#endif
+}
+// What the aligned forms of delete call: the free that matches counted_alloc's choice.
+void aligned_free(void* p, std::align_val_t a) {
+#if defined(_WIN32)
+  if (static_cast<size_t>(a) > alignof(std::max_align_t)) return _aligned_free(p);
+#endif
+  (void)a;
+  std::free(p);
 }
 }  // namespace
 
@@ -39,10 +55,10 @@ void operator delete(void* p, size_t) noexcept { std::free(p); }
 void operator delete[](void* p, size_t) noexcept { std::free(p); }
 void operator delete(void* p, const std::nothrow_t&) noexcept { std::free(p); }
 void operator delete[](void* p, const std::nothrow_t&) noexcept { std::free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete(void* p, size_t, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, size_t, std::align_val_t) noexcept { std::free(p); }
+void operator delete(void* p, std::align_val_t a) noexcept { aligned_free(p, a); }
+void operator delete[](void* p, std::align_val_t a) noexcept { aligned_free(p, a); }
+void operator delete(void* p, size_t, std::align_val_t a) noexcept { aligned_free(p, a); }
+void operator delete[](void* p, size_t, std::align_val_t a) noexcept { aligned_free(p, a); }
 
 namespace egp::test {
 
