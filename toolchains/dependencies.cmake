@@ -3,6 +3,11 @@
 # a libclog.a path that does not exist and aborts configure even with QUIET), and OpenCV's config lives only in the huge libopencv-dev,
 # so those are found by path. A cross build adds its arm64 prefix through CMAKE_FIND_ROOT_PATH.
 
+if(WIN32)
+  include(${CMAKE_CURRENT_LIST_DIR}/windows-dependencies.cmake)
+  return()
+endif()
+
 function(egp_find_library target header lib_name)
   find_path(${target}_INCLUDE_DIR ${header} PATH_SUFFIXES ${ARGN})
   find_library(${target}_LIBRARY ${lib_name})
@@ -25,7 +30,9 @@ set_property(TARGET egp::xnnpack APPEND PROPERTY INTERFACE_LINK_LIBRARIES egp::p
 # OpenCV is for the tests and benchmarks (the pre-processing's reference twin) and the
 # workstation CLI's pictures (overlays, PNG/JPEG frames): the device library never needs it.
 # CMAKE_DISABLE_FIND_PACKAGE_OpenCV=ON keeps it out on purpose.
+set(EGP_HAVE_OPENCV OFF)
 if((EGP_BUILD_TESTS OR EGP_BUILD_BENCH OR EGP_BUILD_CONVERTER) AND NOT CMAKE_DISABLE_FIND_PACKAGE_OpenCV)
+  set(EGP_HAVE_OPENCV ON)
   egp_find_library(opencv_core opencv2/core.hpp opencv_core opencv4)
   egp_find_library(opencv_imgproc opencv2/imgproc.hpp opencv_imgproc opencv4)
   egp_find_library(opencv_imgcodecs opencv2/imgcodecs.hpp opencv_imgcodecs opencv4)

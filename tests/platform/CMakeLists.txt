@@ -6,9 +6,11 @@ target_link_libraries(egp_platform_tests PRIVATE egp_pre_opencv_ref egp_engine)
 # post_test runs the independent NumPy decoder (post_reference.py) with Debian's interpreter.
 target_compile_definitions(egp_platform_tests PRIVATE EGP_PYTHON="${EGP_PYTHON}" EGP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-# The CLI's pose pictures.
-egp_add_test_binary(egp_overlay_tests overlay_test.cc)
-target_link_libraries(egp_overlay_tests PRIVATE egp_overlay)
+# The CLI's pose pictures (where OpenCV is: not in the Windows cross builds).
+if(TARGET egp_overlay)
+  egp_add_test_binary(egp_overlay_tests overlay_test.cc)
+  target_link_libraries(egp_overlay_tests PRIVATE egp_overlay)
+endif()
 
 # The async engine on its own: the binary to build and run with -DEGP_SANITIZE=thread.
 egp_add_test_binary(egp_async_engine_tests NEEDS_REAL_MODEL async_engine_test.cc pose_test_graph.cc)
