@@ -8,10 +8,18 @@ target_link_libraries(egp_test_support PUBLIC egp_options egp_format egp_platfor
 # message naming the exporter when it is missing.
 set(EGP_TEST_ENV "EGP_MODELS_DIR=${EGP_MODELS_DIR}")
 
+# Where nothing can run the test binaries (EGP_TESTS_BUILD_ONLY: Windows on ARM64) they are built
+# and linked, but no doctest case is discovered (that would run them).
+function(egp_discover_tests name)
+  if(NOT EGP_TESTS_BUILD_ONLY)
+    doctest_discover_tests(${name} ${ARGN})
+  endif()
+endfunction()
+
 function(egp_add_test_binary name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE egp_test_support)
-  doctest_discover_tests(${name} PROPERTIES ENVIRONMENT "${EGP_TEST_ENV}")
+  egp_discover_tests(${name} PROPERTIES ENVIRONMENT "${EGP_TEST_ENV}")
 endfunction()
 
 add_subdirectory(runtime)
@@ -59,6 +67,11 @@ if(CMAKE_CROSSCOMPILING AND NOT EGP_BUILD_CONVERTER)
   set(EGP_EMULATED_PARITY "egopose_op13_256;egopose_op9_256" CACHE STRING
       "Exports the emulated network parity runs with NEON kernels (the first also scalar and on cortex-a53)")
   set(EGP_A53_ENV "QEMU_CPU=cortex-a53")
+  # The kernels the parity runs with: NEON on ARM64; on x64 (Windows under wine) the best the CPU has.
+  set(EGP_PARITY_ISA_ENV "EGP_FORCE_ISA=neon")
+  if(NOT CMAKE_SYSTEM_PROCESSOR MATCHES "^(aarch64|arm64)$")
+    set(EGP_PARITY_ISA_ENV "EGP_FORCE_ISA=")
+  endif()
   if(EGP_HOST_EGOPOSE)
     add_executable(egp_network_parity_tests runtime/network_parity_test.cc)
     target_link_libraries(egp_network_parity_tests PRIVATE egp_test_support egp_runtime)
@@ -76,19 +89,26 @@ ls '${EGP_CONVERTED_DIR}' | grep -c egp")
     foreach(variant IN LISTS EGP_EMULATED_PARITY)
       add_test(NAME network_parity/${variant} COMMAND egp_network_parity_tests --subcase=${variant})
       set_tests_properties(network_parity/${variant} PROPERTIES FIXTURES_REQUIRED converted_models
-                           ENVIRONMENT "${parity_env};EGP_FORCE_ISA=neon")
+                           ENVIRONMENT "${parity_env};${EGP_PARITY_ISA_ENV}")
     endforeach()
     add_test(NAME network_parity_scalar/${first} COMMAND egp_network_parity_tests --subcase=${first})
     set_tests_properties(network_parity_scalar/${first} PROPERTIES FIXTURES_REQUIRED converted_models
                          ENVIRONMENT "${parity_env};EGP_FORCE_ISA=scalar")
-    add_test(NAME cortex_a53/network_parity/${first} COMMAND egp_network_parity_tests --subcase=${first})
-    set_tests_properties(cortex_a53/network_parity/${first} PROPERTIES FIXTURES_REQUIRED converted_models
-                         ENVIRONMENT "${parity_env};${EGP_A53_ENV}" LABELS cortex_a53)
+    if(CMAKE_SYSTEM_NAME STREQUAL "Linux")
+      add_test(NAME cortex_a53/network_parity/${first} COMMAND egp_network_parity_tests --subcase=${first})
+      set_tests_properties(cortex_a53/network_parity/${first} PROPERTIES FIXTURES_REQUIRED converted_models
+                           ENVIRONMENT "${parity_env};${EGP_A53_ENV}" LABELS cortex_a53)
+    endif()
   else()
     message(WARNING "egopose: EGP_HOST_EGOPOSE is not set, so the ARM64 build runs no network parity "
                     "(tools/build.sh arm64 sets it to the release build's egopose)")
   endif()
   # The kernels' ISA choice and every twin against its reference on the A53.
-  add_test(NAME cortex_a53/kernels COMMAND egp_kernel_tests "--test-case=isa:*,*every ISA*")
-  set_tests_properties(cortex_a53/kernels PROPERTIES ENVIRONMENT "${EGP_A53_ENV}" LABELS cortex_a53)
+  if(CMAKE_SYSTEM_NAME STREQUAL "Linux")
+    add_test(NAME cortex_a53/kernels COMMAND egp_kernel_tests "--test-case=isa:*,*every ISA*")
+    set_tests_properties(cortex_a53/kernels PROPERTIES ENVIRONMENT "${EGP_A53_ENV}" LABELS cortex_a53)
+  endif()
+endif()
+if(WIN32)
+  add_subdirectory(windows)
 endif()

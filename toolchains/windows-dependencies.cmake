@@ -21,6 +21,11 @@ egp_windows_static_library(pthreadpool pthreadpool)
 egp_windows_static_library(xnnpack XNNPACK)
 set_property(TARGET egp::cpuinfo APPEND PROPERTY INTERFACE_LINK_LIBRARIES egp::clog)
 set_property(TARGET egp::xnnpack APPEND PROPERTY INTERFACE_LINK_LIBRARIES egp::pthreadpool egp::cpuinfo egp::clog)
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(aarch64|arm64)$")
+  # XNNPACK needs __clear_cache, which Zig 0.11's compiler-rt lacks for aarch64-windows.
+  add_library(egp_windows_clear_cache STATIC ${PROJECT_SOURCE_DIR}/platform/windows/clear_cache.c)
+  set_property(TARGET egp::xnnpack APPEND PROPERTY INTERFACE_LINK_LIBRARIES egp_windows_clear_cache)
+endif()
 
 function(egp_windows_header_library target include_dir)
   add_library(${target} INTERFACE IMPORTED)

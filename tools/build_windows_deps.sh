@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Builds XNNPACK and what it needs for one Windows flavour from the upstream source tarballs,
 # once: the result is a prefix (include/, lib/) in the cache folder, named by a hash of every
-# input, and reused until one of them changes. Prints the prefix's path as its last line.
+# input, and reused until one of them changes. Prints the prefix's path as its last line: a
+# symlink windows-deps/<flavour> to the current build, so builds that use it keep their flags.
 #   XNNPACK ae108ef (the snapshot Debian 12 packages, whose API the runtime uses)
 #   cpuinfo b8ecd2f (Windows on ARM detection; Debian's 082deff has none) + clog from cpuinfo 082deff
 #   pthreadpool 1787867 (its Windows back end), FP16 4dfe081, FXdiv b408327, psimd 072586a
@@ -39,9 +40,11 @@ sources=(
 key=$( { printf '%s\n' "${sources[@]}"; cat tools/build_windows_deps.sh toolchains/windows-common.cmake toolchains/windows/zig_driver.sh; } |
        sha256sum | cut -c1-16)
 prefix=$cache/windows-deps/$flavour-$key
+current=$cache/windows-deps/$flavour
 if [ -f "$prefix/.complete" ]; then
+  ln -sfn "$(basename "$prefix")" "$current"
   echo "build_windows_deps: $flavour: cached"
-  echo "$prefix"
+  echo "$current"
   exit 0
 fi
 
@@ -112,5 +115,6 @@ done
 cp "$work/build.log" "$prefix/build.log"
 rm -rf "$work"
 touch "$prefix/.complete"
+ln -sfn "$(basename "$prefix")" "$current"
 echo "build_windows_deps: $flavour built in $((SECONDS - start)) s"
-echo "$prefix"
+echo "$current"

@@ -47,14 +47,16 @@ if [ ! -x "$zig" ] || [ "$("$zig" version 2>/dev/null)" != "$zig_version" ]; the
   fi
 fi
 # Zig 0.11 builds libunwind with -D_LIBUNWIND_DISABLE_VISIBILITY_ANNOTATIONS, but the LLVM 16
-# libunwind it bundles tests _LIBUNWIND_HIDE_SYMBOLS, so every DLL that links C++ exceptions
-# would export unw_* and _Unwind_* (fixed in later Zig, ziglang/zig#23543). Make the old name
-# mean the new one.
-config=$(dirname "$zig")/lib/libunwind/src/config.h
-if ! grep -q 'egopose: zig 0.11' "$config"; then
-  sed -i '0,/^#if defined(_LIBUNWIND_HIDE_SYMBOLS)/s//\/\/ egopose: zig 0.11 passes the older macro name\n#if defined(_LIBUNWIND_DISABLE_VISIBILITY_ANNOTATIONS) \&\& !defined(_LIBUNWIND_HIDE_SYMBOLS)\n#define _LIBUNWIND_HIDE_SYMBOLS\n#endif\n#if defined(_LIBUNWIND_HIDE_SYMBOLS)/' "$config"
-  grep -q 'egopose: zig 0.11' "$config" || { echo "setup_windows: could not patch $config" >&2; exit 1; }
-fi
+# libunwind it bundles tests _LIBUNWIND_HIDE_SYMBOLS (in C and in assembly), so every DLL that
+# links C++ exceptions would export unw_* and _Unwind_* (fixed in later Zig, ziglang/zig#23543).
+# Make the old name mean the new one, before the first test of it in each file.
+for header in config.h assembly.h; do
+  file=$(dirname "$zig")/lib/libunwind/src/$header
+  if ! grep -q 'egopose: zig 0.11' "$file"; then
+    sed -i '0,/^#if defined(_LIBUNWIND_HIDE_SYMBOLS)/s//\/\/ egopose: zig 0.11 passes the older macro name\n#if defined(_LIBUNWIND_DISABLE_VISIBILITY_ANNOTATIONS) \&\& !defined(_LIBUNWIND_HIDE_SYMBOLS)\n#define _LIBUNWIND_HIDE_SYMBOLS\n#endif\n#if defined(_LIBUNWIND_HIDE_SYMBOLS)/' "$file"
+    grep -q 'egopose: zig 0.11' "$file" || { echo "setup_windows: could not patch $file" >&2; exit 1; }
+  fi
+done
 
 flavours=("$@")
 ((${#flavours[@]})) || flavours=(windows-arm64 windows-x64)

@@ -2,8 +2,9 @@
 # The whole test suite from a fresh Debian 12 machine: install, export the test models once,
 # then build and run every test in three flavours — Release, AddressSanitizer +
 # UndefinedBehaviorSanitizer, and the ARM64 cross build under qemu-aarch64 (after Release, whose
-# egopose converts the models it runs; EGP_TEST_ARM64=0 leaves it out) — and print one closing
-# line "N passed, N failed".
+# egopose converts the models it runs; EGP_TEST_ARM64=0 leaves it out) — then the Windows builds
+# (ARM64: built and header-checked; x64: the suite under wine64) and the C# binding under mono
+# (EGP_TEST_WINDOWS=0 leaves those out) — and print one closing line "N passed, N failed".
 set -uo pipefail
 cd "$(dirname "$0")/.."
 start=$SECONDS
@@ -11,15 +12,16 @@ bash tools/setup.sh || exit 1
 /usr/bin/python3 tools/export_test_models.py --out-dir build/models || exit 1
 
 passed=0 failed=0
-run_flavour() {
+run_flavour() {  # FLAVOUR [extra ctest arguments]
   local flavour=$1
+  shift
   if ! bash tools/build.sh "$flavour"; then
     echo "test: the $flavour build failed"
     failed=$((failed + 1))
     return
   fi
   local log="build/$flavour/ctest.log"
-  (cd "build/$flavour" && ctest --output-on-failure -j "${EGP_TEST_JOBS:-2}" --timeout 900) 2>&1 | tee "$log"
+  (cd "build/$flavour" && ctest --output-on-failure -j "${EGP_TEST_JOBS:-2}" --timeout 900 "$@") 2>&1 | tee "$log"
   # ctest's summary: "100% tests passed, 0 tests failed out of 42"
   local line total bad
   line=$(grep -E "tests passed, [0-9]+ tests failed out of [0-9]+" "$log" | tail -1)
@@ -46,6 +48,32 @@ if [ "${EGP_TEST_ARM64:-1}" != 0 ]; then
     failed=$((failed + 1))
   fi
   echo "test: arm64 took $((SECONDS - arm64_start)) s"
+fi
+if [ "${EGP_TEST_WINDOWS:-1}" != 0 ]; then
+  windows_start=$SECONDS
+  if bash tools/setup_windows.sh; then
+    # Nothing here runs ARM64 PE: the build links everything and the header check reads it.
+    run_flavour windows-arm64 -L windows_pe
+    # The library as for a UWP app container: a call the container forbids does not compile.
+    if bash tools/build.sh windows-arm64-uwp; then
+      passed=$((passed + 1))
+    else
+      echo "test: the windows-arm64-uwp (WINAPI_FAMILY_APP) build failed"
+      failed=$((failed + 1))
+    fi
+    run_flavour windows-x64
+    # The C# binding under mono against the Release build's libegopose.so and the bundled model.
+    if bash tools/make_default_model.sh && bash bindings/csharp/run_tests.sh build/release build/models/egopose_default.egp; then
+      passed=$((passed + 1))
+    else
+      echo "test: the C# binding test failed"
+      failed=$((failed + 1))
+    fi
+  else
+    echo "test: the Windows set-up failed"
+    failed=$((failed + 1))
+  fi
+  echo "test: windows took $((SECONDS - windows_start)) s"
 fi
 echo "test: total time $((SECONDS - start)) s"
 echo "$passed passed, $failed failed"

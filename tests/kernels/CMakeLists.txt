@@ -12,7 +12,7 @@ add_executable(egp_kernel_tests
   weighted_sum_test.cc
 )
 target_link_libraries(egp_kernel_tests PRIVATE egp_kernels egp_test_support)
-doctest_discover_tests(egp_kernel_tests TEST_PREFIX "kernels/")
+egp_discover_tests(egp_kernel_tests TEST_PREFIX "kernels/")
 
 # best_kernel_table() reads EGP_FORCE_ISA once per process: check it in processes of their own.
 foreach(forced scalar avx2 avx512 neon bogus)

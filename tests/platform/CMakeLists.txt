@@ -2,8 +2,14 @@
 # The lead adds this folder from tests/CMakeLists.txt with add_subdirectory(platform).
 
 # Pre (against the OpenCV twin), post (against the NumPy reference), tracking, the sync engine.
-egp_add_test_binary(egp_platform_tests pre_test.cc post_test.cc tracking_test.cc engine_test.cc pose_test_graph.cc)
-target_link_libraries(egp_platform_tests PRIVATE egp_pre_opencv_ref egp_engine)
+if(EGP_HAVE_OPENCV)
+  egp_add_test_binary(egp_platform_tests pre_test.cc post_test.cc tracking_test.cc engine_test.cc pose_test_graph.cc)
+  target_link_libraries(egp_platform_tests PRIVATE egp_pre_opencv_ref egp_engine)
+else()
+  message(STATUS "egopose: pre_test.cc is not built (it compares against the OpenCV twin; no OpenCV here)")
+  egp_add_test_binary(egp_platform_tests post_test.cc tracking_test.cc engine_test.cc pose_test_graph.cc)
+  target_link_libraries(egp_platform_tests PRIVATE egp_engine)
+endif()
 # post_test runs the independent NumPy decoder (post_reference.py) with Debian's interpreter.
 target_compile_definitions(egp_platform_tests PRIVATE EGP_PYTHON="${EGP_PYTHON}" EGP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

@@ -29,7 +29,10 @@ target=${target%-c++}
 # Zig reads -march as a CPU name ("unknown CPU: 'armv8.2'"); XNNPACK passes GCC-style
 # -march=armv8.2-a+fp16 / +dotprod for the kernels it picks at run time. Say the same as a
 # Zig CPU: the baseline plus those features.
-args=()
+# Zig builds libc++ and the mingw CRT once per optimisation mode, on first use (minutes). CMake's
+# compiler probes pass no -O, which would make a second, debug copy of both: give them -O3,
+# the mode the Release builds link with.
+args=(-O3)
 for a in "$@"; do
   case "$a" in
     -march=armv8.2-a*)
