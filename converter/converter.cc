@@ -39,7 +39,8 @@ Status convert_onnx_to_bytes(const ConvertOptions& options, std::vector<uint8_t>
   if (options.dump) report->dump = convert::dump_graph(graph);
 
   convert::EmitStats stats;
-  EGP_RETURN_IF_ERROR(convert::build_egp_file(graph, kProducer, egp_file, &stats));
+  const Status emitted = convert::build_egp_file(graph, kProducer, egp_file, &stats);
+  if (!emitted.ok()) return Status(emitted.code(), options.input_path + ": " + emitted.message());
   report->egp_op_counts = convert::count_ops(graph);
   for (const auto& c : report->egp_op_counts) report->egp_op_count += c.second;
   report->tensor_count = stats.tensor_count;

@@ -1,4 +1,6 @@
 // egopose run MODEL.egp --input X.npy --output-dir D [--threads N]
+// The input must be finite: NaN or Inf anywhere in it is an error (exit 1), not propagated.
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <vector>
@@ -16,6 +18,12 @@ namespace {
 Status load_input(const std::string& path, const TensorView& input) {
   NpyArray a;
   EGP_RETURN_IF_ERROR(read_npy(path, &a));
+  // Rejected, not propagated: a camera frame is never NaN or Inf, so such an input is a mistake
+  // upstream, and outputs computed from it would only hide that.
+  for (size_t i = 0; i < a.data.size(); ++i)
+    if (!std::isfinite(a.data[i]))
+      return invalid_argument(path + ": element " + std::to_string(i) + " is " + std::to_string(a.data[i]) +
+                              "; egopose run takes finite inputs only (NaN and Inf are rejected)");
   const auto& s = input.shape;  // [1,H,W,C]
   if (a.shape == std::vector<int64_t>{1, s[3], s[1], s[2]}) {
     nchw_to_nhwc(a.data.data(), static_cast<size_t>(s[3]), static_cast<size_t>(s[1]), static_cast<size_t>(s[2]), input.data);
@@ -49,16 +57,37 @@ int report_failure(const char* command, const char* message) {
   return 1;
 }
 
+const CommandSpec kRunSpec = {
+    "run", "egopose run MODEL.egp --input X.npy --output-dir D [--threads N]",
+    "Runs the network once on a tensor and writes every output as D/<name>.npy, in its ONNX shape\n"
+    "and layout (NCHW for image-like outputs), float32.\n\n"
+    "  --input X.npy      the network input: NCHW (1,3,S,S) as exported, or NHWC (1,S,S,3); ImageNet-\n"
+    "                     normalised RGB. It must be finite: NaN or Inf is an error (exit 1).\n"
+    "  --output-dir D     created if missing\n"
+    "  --threads N        0 (default): one per available core; more than the cores are capped\n\n"
+    "Outputs of the HMD-EgoPose network at S = 256 (N = 12276 anchors; 49104 at 512):\n"
+    "  feat1..feat5       (1,64,S/8,S/8) .. (1,64,S/128,S/128)  BiFPN features P3..P7\n"
+    "  regression         (1,N,4)   box deltas (ty, tx, th, tw) against the anchor\n"
+    "  classification     (1,N,1)   drill score, after the sigmoid\n"
+    "  rotation           (1,N,3)   axis-angle vector / pi (multiply by pi for radians)\n"
+    "  translation_raw    (1,N,3)   (dx, dy) in units of the level's stride, depth in metres\n"
+    "  hand               (1,N,63)  21 joints x (x, y, z), camera frame, metres\n"
+    "Anchor n = level offset + (row * W + col) * 9 + a, levels P3..P7 (docs/network.md).\n\n"
+    "Exit codes: 0 ok, 1 error (the message names the file or value), 2 wrong command line.\n",
+    {"input", "output-dir", "threads"},
+    {}};
+
 int run_command(int argc, char** argv) {
   Args args;
-  Status st = Args::parse(argc, argv, {"input", "output-dir", "threads"}, {}, &args);
-  int threads = 1;
-  if (st.ok()) st = args.get_int("threads", 1, 1, 64, &threads);
-  if (st.ok() && (args.positional().size() != 1 || !args.has("input") || !args.has("output-dir")))
-    st = invalid_argument("usage: egopose run MODEL.egp --input X.npy --output-dir D [--threads N]");
+  if (const int code = parse_command_line(kRunSpec, argc, argv, &args); code >= 0) return code;
+  int threads = 0;
+  Status st = args.get_int("threads", 0, 0, kMaxSessionThreads, &threads);
+  if (!st.ok()) return usage_error(kRunSpec, st.message());
+  if (args.positional().size() != 1 || !args.has("input") || !args.has("output-dir"))
+    return usage_error(kRunSpec, "needs one MODEL.egp, --input and --output-dir");
   std::unique_ptr<Model> model;
   std::unique_ptr<Session> session;
-  if (st.ok()) st = Model::load_file(args.positional()[0], &model);
+  st = Model::load_file(args.positional()[0], &model);
   SessionOptions options;
   options.threads = threads;
   if (st.ok()) st = Session::create(*model, options, &session);

@@ -1,8 +1,8 @@
-// Camera intrinsics and the per-frame decoding parameters (spec §7.4, §8).
+// Camera intrinsics and the per-frame decoding parameters (docs/network.md, "Decoding" and "Camera and crop").
 //
 // The network regresses the drill's translation as a centre point (u, v) in input pixels plus a
 // depth Tz, and learned depth-from-size for the training camera: fx = fy = 480 px on a 256 x 256
-// image (spec §7.4). Decoding needs the 6-vector [fx, fy, px, py, tz_scale, image_scale]:
+// image (docs/network.md, "Decoding"). Decoding needs the 6-vector [fx, fy, px, py, tz_scale, image_scale]:
 //   u' = u / image_scale,  Tz = tz_raw · tz_scale · depth_scale  (mm),
 //   Tx = (u' - px) · Tz / fx,  Ty = (v' - py) · Tz / fy,  metres = mm / 1000.
 // Two ways to fill it:
@@ -50,6 +50,14 @@ constexpr double kTrainingInputSize = 256.0;
 CameraIntrinsics hololens2_pv_camera();
 constexpr int kHololens2PvWidth = 896;
 constexpr int kHololens2PvHeight = 504;
+
+// Sane ranges of the camera values: wide enough for any real camera at up to kMaxFrameSide
+// pixels, narrow enough that decoding stays finite (fx = 1e308 gave a 1-px crop and an infinite
+// translation). Values outside are errors naming the value.
+constexpr double kMinFocalPx = 10, kMaxFocalPx = 1e6;
+constexpr double kMaxPrincipalPointPx = 1e5;  // |cx|, |cy|, |px|, |py|
+constexpr double kMinTzScale = 1e-3, kMaxTzScale = 1e6;
+constexpr double kMinImageScale = 1e-3, kMaxImageScale = 1e3;
 
 Status check_camera(const CameraIntrinsics& camera);
 Status check_camera_params(const CameraParams& params);
