@@ -17,6 +17,8 @@ set(EGP_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefin
 set(EGP_PYTHON "/usr/bin/python3" CACHE FILEPATH "Debian interpreter with python3-torch and python3-onnx")
 set(EGP_MODELS_DIR "${CMAKE_BINARY_DIR}/models" CACHE PATH
     "Where the exported test models live (tools/export_test_models.py writes them)")
+set(EGP_EQUIVALENT_MODELS_DIR "${EGP_MODELS_DIR}_equivalent" CACHE PATH
+    "The corpus of equivalent exports (tools/export_equivalents.py writes them)")
 
 # The converter reads ONNX (libonnx + protobuf): a workstation tool, off for device builds.
 if(CMAKE_CROSSCOMPILING)

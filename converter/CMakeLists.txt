@@ -23,6 +23,9 @@ add_library(egp_converter STATIC
   passes/fuse_classification_sigmoid.cc
   passes/merge_translation_head.cc
   passes/head_output_views.cc
+  passes/sink_activations.cc
+  passes/strided_view.cc
+  passes/lower_data_movement.cc
   passes/lower_elementwise_ops.cc
   passes/remove_dead_code.cc
   passes/check_lowered.cc

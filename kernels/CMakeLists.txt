@@ -27,6 +27,9 @@ add_library(egp_kernels STATIC
   isa.cc
   kernel_table.cc
   maxpool2d_zero/maxpool2d_zero.cc
+  # Memory-bound: a reference and one portable twin, no ISA builds (see strided_copy.h).
+  strided_copy/strided_copy_ref.cc
+  strided_copy/strided_copy_scalar.cc
 )
 
 foreach(op IN LISTS EGP_KERNEL_OPS)

@@ -5,20 +5,22 @@
 namespace egp::kernels {
 namespace {
 
-#define EGP_KERNEL_TABLE(isa_value, name_string, suffix)                                                       \
+// copy_suffix: strided_copy is memory-bound, so every ISA table shares the scalar twin.
+#define EGP_KERNEL_TABLE(isa_value, name_string, suffix, copy_suffix)                                          \
   KernelTable {                                                                                                \
     isa_value, name_string, swish_##suffix, sigmoid_##suffix, add_##suffix, channel_scale_##suffix,            \
-        global_avg_pool_##suffix, maxpool2d_zero_##suffix, upsample2x_nearest_##suffix, weighted_sum_##suffix \
+        global_avg_pool_##suffix, maxpool2d_zero_##suffix, upsample2x_nearest_##suffix, weighted_sum_##suffix, \
+        strided_copy_##copy_suffix                                                                             \
   }
 
-constexpr KernelTable kRefTable = EGP_KERNEL_TABLE(Isa::kScalar, "ref", ref);
-constexpr KernelTable kScalarTable = EGP_KERNEL_TABLE(Isa::kScalar, "scalar", scalar);
+constexpr KernelTable kRefTable = EGP_KERNEL_TABLE(Isa::kScalar, "ref", ref, ref);
+constexpr KernelTable kScalarTable = EGP_KERNEL_TABLE(Isa::kScalar, "scalar", scalar, scalar);
 #if EGP_KERNELS_X86
-constexpr KernelTable kAvx2Table = EGP_KERNEL_TABLE(Isa::kAvx2, "avx2", avx2);
-constexpr KernelTable kAvx512Table = EGP_KERNEL_TABLE(Isa::kAvx512, "avx512", avx512);
+constexpr KernelTable kAvx2Table = EGP_KERNEL_TABLE(Isa::kAvx2, "avx2", avx2, scalar);
+constexpr KernelTable kAvx512Table = EGP_KERNEL_TABLE(Isa::kAvx512, "avx512", avx512, scalar);
 #endif
 #if EGP_KERNELS_NEON
-constexpr KernelTable kNeonTable = EGP_KERNEL_TABLE(Isa::kNeon, "neon", neon);
+constexpr KernelTable kNeonTable = EGP_KERNEL_TABLE(Isa::kNeon, "neon", neon, scalar);
 #endif
 
 #undef EGP_KERNEL_TABLE

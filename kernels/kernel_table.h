@@ -8,6 +8,7 @@
 #include "kernels/isa.h"
 #include "kernels/maxpool2d_zero/maxpool2d_zero.h"
 #include "kernels/sigmoid/sigmoid.h"
+#include "kernels/strided_copy/strided_copy.h"
 #include "kernels/swish/swish.h"
 #include "kernels/upsample2x_nearest/upsample2x_nearest.h"
 #include "kernels/weighted_sum/weighted_sum.h"
@@ -25,6 +26,7 @@ struct KernelTable {
   MaxPool2dZeroFn maxpool2d_zero;
   Upsample2xNearestFn upsample2x_nearest;
   WeightedSumFn weighted_sum;
+  StridedCopyFn strided_copy;
 };
 
 // The table for `isa` if isa_available(isa); otherwise the scalar table (check `.isa`), so the

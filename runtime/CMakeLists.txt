@@ -32,6 +32,7 @@ add_library(egp_runtime STATIC
   ops/xnn_convolution.cc
   ops/pooling_ops.cc
   ops/elementwise_ops.cc
-  ops/weighted_sum_op.cc)
+  ops/weighted_sum_op.cc
+  ops/copy_op.cc)
 target_link_libraries(egp_runtime PUBLIC egp_options egp_format egp_status egp_kernels egp::xnnpack egp::pthreadpool
                       PRIVATE Threads::Threads)

@@ -45,7 +45,7 @@ std::vector<bool> mark_enabled_ops(const fb::Model& g, const std::vector<int>& w
     for (int32_t t : *op->outputs()) useful = useful || needed[static_cast<size_t>(t)];
     if (!useful) continue;
     enabled[i] = true;
-    for (int32_t t : *op->inputs()) needed[static_cast<size_t>(t)] = true;
+    for (int32_t t : *op->inputs()) need(t);  // an input assembled from views needs their producers
   }
   return enabled;
 }

@@ -293,6 +293,8 @@ class GraphChecker {
       }
       case fb::OpParams::WeightedSum:
         return check_weighted_sum(op);
+      case fb::OpParams::Copy:
+        return check_copy(op);
       default:
         return fail(op_name_ + ": unknown op type");
     }
@@ -324,6 +326,46 @@ class GraphChecker {
                     " does not map onto the output shape " + shape_string(out));
     }
     return check_activation(p->activation());
+  }
+
+  // Every piece reads and writes inside its tensors, and the pieces' sizes add up to the output.
+  Status check_copy(const fb::Op& op) const {
+    EGP_RETURN_IF_ERROR(expect_arity(op, 1, 64, 1));
+    const auto* pieces = op.params_as_Copy()->pieces();
+    if (!pieces || pieces->size() == 0) return fail(op_name_ + ": has no pieces");
+    const int64_t out_numel = numel(op.outputs()->Get(0));
+    int64_t covered = 0;
+    for (uint32_t k = 0; k < pieces->size(); ++k) {
+      const fb::CopyPiece* p = pieces->Get(k);
+      const std::string piece = op_name_ + ": piece " + std::to_string(k);
+      if (p->input() < 0 || static_cast<uint32_t>(p->input()) >= op.inputs()->size())
+        return fail(piece + ": input " + std::to_string(p->input()) + " is not one of the op's inputs");
+      const uint32_t rank = p->dims() ? p->dims()->size() : 0;
+      if (rank == 0 || rank > kMaxRank || !p->src_strides() || !p->dst_strides() || p->src_strides()->size() != rank ||
+          p->dst_strides()->size() != rank)
+        return fail(piece + ": needs 1.." + std::to_string(kMaxRank) + " dims with one source and one destination stride each");
+      const int64_t in_numel = numel(op.inputs()->Get(static_cast<uint32_t>(p->input())));
+      if (p->src_offset() < 0 || p->src_offset() >= in_numel || p->dst_offset() < 0 || p->dst_offset() >= out_numel)
+        return fail(piece + ": an offset lies outside its tensor");
+      // Bounded terms: offsets < 2^28, each |i_d * stride_d| < 2^28 * 2^28: the sums cannot overflow.
+      int64_t count = 1, src_lo = p->src_offset(), src_hi = p->src_offset(), dst_lo = p->dst_offset(), dst_hi = p->dst_offset();
+      for (uint32_t d = 0; d < rank; ++d) {
+        const int64_t n = p->dims()->Get(d), ss = p->src_strides()->Get(d), ds = p->dst_strides()->Get(d);
+        if (n <= 0 || n > out_numel) return fail(piece + ": dimension " + std::to_string(n) + " is out of range");
+        if (ss < -kMaxTensorElements || ss > kMaxTensorElements || ds < 0 || ds > kMaxTensorElements)
+          return fail(piece + ": a stride is out of range");
+        count *= n;
+        if (count > out_numel) return fail(piece + ": copies more elements than the output holds");
+        (ss < 0 ? src_lo : src_hi) += (n - 1) * ss;
+        dst_hi += (n - 1) * ds;
+      }
+      if (src_lo < 0 || src_hi >= in_numel) return fail(piece + ": reads outside its input of " + std::to_string(in_numel) + " elements");
+      if (dst_lo < 0 || dst_hi >= out_numel) return fail(piece + ": writes outside the output of " + std::to_string(out_numel) + " elements");
+      covered += count;
+    }
+    if (covered != out_numel)
+      return fail(op_name_ + ": the pieces copy " + std::to_string(covered) + " elements into an output of " + std::to_string(out_numel));
+    return Status();
   }
 
   Status check_activation(fb::Activation a) const {

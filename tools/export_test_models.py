@@ -61,6 +61,19 @@ def export_variant(task):
     return f"exported {base} in {time.perf_counter() - t0:.1f} s"
 
 
+def run_tasks(function, tasks, jobs):
+    """Runs function(task) for every task, printing the line each returns. One process per core:
+    the exporter is mostly single-threaded, so exports overlap well."""
+    jobs = max(1, min(jobs, len(tasks)))
+    if jobs == 1:
+        for task in tasks:
+            print(function(task), flush=True)
+        return
+    with concurrent.futures.ProcessPoolExecutor(jobs, mp_context=multiprocessing.get_context("spawn")) as pool:
+        for line in pool.map(function, tasks):
+            print(line, flush=True)
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--out-dir", type=Path, default=ROOT / "build" / "models")
@@ -86,15 +99,7 @@ def main(argv=None):
         stamp = args.out_dir / f"{base}.stamp"
         if not (all(f.exists() for f in files) and stamp.exists() and stamp.read_text() == stamp_value):
             todo.append((opset, size, keep_bn, str(args.out_dir), stamp_value))
-    # One process per core: the exporter is mostly single-threaded, so exports overlap well.
-    jobs = max(1, min(args.jobs, len(todo)))
-    if jobs == 1:
-        for task in todo:
-            print(export_variant(task), flush=True)
-    else:
-        with concurrent.futures.ProcessPoolExecutor(jobs, mp_context=multiprocessing.get_context("spawn")) as pool:
-            for line in pool.map(export_variant, todo):
-                print(line, flush=True)
+    run_tasks(export_variant, todo, args.jobs)
     print(f"export_test_models: {len(todo)} exported, {time.perf_counter() - started:.1f} s, in {args.out_dir}")
     return 0
 

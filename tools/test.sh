@@ -9,6 +9,9 @@ cd "$(dirname "$0")/.."
 start=$SECONDS
 bash tools/setup.sh || exit 1
 /usr/bin/python3 tools/export_test_models.py --out-dir build/models || exit 1
+# The corpus of equivalent exports (same weights, heads written differently) for the converter's
+# general data-movement path; cached like the test models.
+/usr/bin/python3 tools/export_equivalents.py --out-dir build/models_equivalent || exit 1
 
 passed=0 failed=0
 run_flavour() {

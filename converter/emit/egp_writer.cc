@@ -1,5 +1,6 @@
 #include "converter/emit/egp_writer.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -54,12 +55,13 @@ class Writer {
     std::vector<int32_t> inputs, outputs;
     for (ValueId v : graph_.inputs) inputs.push_back(tensor_index_.at(v));
     for (ValueId v : graph_.outputs) outputs.push_back(tensor_index_.at(v));
-    const auto model = fb::CreateModel(fbb_, kSchemaVersion, fbb_.CreateString(producer), fbb_.CreateVector(tensors),
+    const auto model = fb::CreateModel(fbb_, schema_version_, fbb_.CreateString(producer), fbb_.CreateVector(tensors),
                                        fbb_.CreateVector(buffers), fbb_.CreateVector(ops), fbb_.CreateVector(inputs),
                                        fbb_.CreateVector(outputs));
     fb::FinishModelBuffer(fbb_, model);
 
     FileHeader header;
+    header.schema_version = schema_version_;
     header.graph_offset = kFileHeaderSize;
     header.graph_size = fbb_.GetSize();
     header.weights_offset = align_up(header.graph_offset + header.graph_size, kWeightsAlignment);
@@ -98,6 +100,7 @@ class Writer {
       if (node.dead) continue;
       for (ValueId in : node.inputs) {
         if (in == kNoValue || graph_.value(in).is_constant()) continue;
+        if (!tensor_index_.count(in) && assembled_from_views(in)) add_tensor(in);
         if (!tensor_index_.count(in)) {
           return internal_error("input " + graph_.describe_value(in) + " is used before it is produced");
         }
@@ -109,6 +112,13 @@ class Writer {
       if (graph_.value(v).view_of != kNoValue) add_tensor(graph_.value(v).view_of);
     }
     return Status::ok_status();
+  }
+
+  // A view base read by an op: indexed once all its views are (the loader checks the same).
+  bool assembled_from_views(ValueId base) const {
+    bool any = false;
+    for (ValueId v : tensor_order_) any |= graph_.value(v).view_of == base;
+    return any;
   }
 
   Status int_shape(const Shape& s, std::vector<int32_t>* out) {
@@ -228,6 +238,10 @@ class Writer {
         type = fb::OpParams::WeightedSum;
         params = fb::CreateWeightedSum(fbb_, fbb_.CreateVector(node.attr_floats("weights")), fbb_.CreateVector(transforms), act)
                      .Union();
+      } else if (t == egp_op::kCopy) {
+        type = fb::OpParams::Copy;
+        params = build_copy(node);
+        schema_version_ = std::max(schema_version_, kSchemaVersionCopy);
       } else {
         return internal_error("unknown egp op " + graph_.describe_node(n));
       }
@@ -236,7 +250,19 @@ class Writer {
     return Status::ok_status();
   }
 
+  flatbuffers::Offset<void> build_copy(const Node& node) {
+    std::vector<flatbuffers::Offset<fb::CopyPiece>> pieces;
+    for (const CopyPieceAttr& p : decode_copy_pieces(node.attr_ints("pieces"))) {
+      const std::vector<int32_t> dims(p.dims.begin(), p.dims.end());
+      pieces.push_back(fb::CreateCopyPiece(fbb_, static_cast<int32_t>(p.input), fbb_.CreateVector(dims), p.src_offset,
+                                           fbb_.CreateVector(p.src_strides), p.dst_offset, fbb_.CreateVector(p.dst_strides)));
+    }
+    return fb::CreateCopy(fbb_, fbb_.CreateVector(pieces)).Union();
+  }
+
   const Graph& graph_;
+  // The lowest version that has every op used (older runtimes keep reading older files).
+  uint32_t schema_version_ = kSchemaVersionBase;
   EmitStats& stats_;
   flatbuffers::FlatBufferBuilder fbb_;
   std::map<ValueId, int32_t> tensor_index_;

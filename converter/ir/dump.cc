@@ -44,6 +44,12 @@ std::string params_text(const Graph& graph, const Node& node) {
     }
     s += "]";
   }
+  if (node.is_egp(egp_op::kCopy)) {
+    for (const CopyPieceAttr& p : decode_copy_pieces(node.attr_ints("pieces"))) {
+      s += " [in" + std::to_string(p.input) + " " + shape_to_string(p.dims) + " @" + std::to_string(p.src_offset) + " s" +
+           ints(p.src_strides, ',') + " -> @" + std::to_string(p.dst_offset) + " s" + ints(p.dst_strides, ',') + "]";
+    }
+  }
   if (node.has_attr("activation")) s += std::string(" act=") + activation_name(node.activation());
   if (node.is_egp_conv()) {
     s += " w=" + shape_to_string(graph.value(node.inputs[1]).shape);
@@ -79,6 +85,15 @@ std::string dump_graph(const Graph& graph) {
   for (const auto& c : counts) total += c.second;
   std::string s = "graph: " + std::to_string(total) + " ops, layout " + (graph.nhwc ? "NHWC" : "NCHW") + "\n";
   s += "op counts: " + format_op_counts(counts) + "\n";
+  // Which path wrote each output: the fast head layout, the general data movement, or its op.
+  for (ValueId out : graph.outputs) {
+    auto it = graph.output_paths.find(out);
+    const int p = graph.producer(out);
+    std::string path = it != graph.output_paths.end() ? it->second
+                       : p >= 0 ? "written by " + graph.node(p).op_type + " '" + graph.node(p).name + "'"
+                                : "not written by an op";
+    s += "output " + graph.value(out).name + ": " + path + "\n";
+  }
   int index = 0;
   for (int n = 0; n < graph.node_count(); ++n) {
     const Node& node = graph.node(n);

@@ -74,6 +74,34 @@ void Node::set_floats(const std::string& key, std::vector<float> v) {
   attrs[key] = std::move(a);
 }
 
+void encode_copy_piece(int64_t input, const Shape& dims, int64_t src_offset, const std::vector<int64_t>& src_strides,
+                       int64_t dst_offset, const std::vector<int64_t>& dst_strides, std::vector<int64_t>* encoded) {
+  encoded->insert(encoded->end(), {input, static_cast<int64_t>(dims.size()), src_offset, dst_offset});
+  encoded->insert(encoded->end(), dims.begin(), dims.end());
+  encoded->insert(encoded->end(), src_strides.begin(), src_strides.end());
+  encoded->insert(encoded->end(), dst_strides.begin(), dst_strides.end());
+}
+
+std::vector<CopyPieceAttr> decode_copy_pieces(const std::vector<int64_t>& e) {
+  std::vector<CopyPieceAttr> pieces;
+  size_t at = 0;
+  while (at + 4 <= e.size()) {
+    CopyPieceAttr p;
+    p.input = e[at];
+    const size_t rank = static_cast<size_t>(e[at + 1]);
+    p.src_offset = e[at + 2];
+    p.dst_offset = e[at + 3];
+    at += 4;
+    if (at + 3 * rank > e.size()) break;
+    p.dims.assign(e.begin() + at, e.begin() + at + rank);
+    p.src_strides.assign(e.begin() + at + rank, e.begin() + at + 2 * rank);
+    p.dst_strides.assign(e.begin() + at + 2 * rank, e.begin() + at + 3 * rank);
+    at += 3 * rank;
+    pieces.push_back(std::move(p));
+  }
+  return pieces;
+}
+
 ValueId Graph::add_value(Value v) {
   value_names_.insert(v.name);
   values_.push_back(std::move(v));
@@ -190,6 +218,11 @@ Status Graph::sort_topologically() {
       producer[out] = n;
     }
   }
+  // A value assembled from views is produced by the producers of its views.
+  std::vector<std::vector<int>> view_producers(values_.size());
+  for (size_t v = 0; v < values_.size(); ++v) {
+    if (values_[v].view_of != kNoValue && producer[v] != -1) view_producers[values_[v].view_of].push_back(producer[v]);
+  }
   std::vector<int> pending(live.size(), 0);
   std::vector<std::vector<int>> users(live.size());
   for (int n = 0; n < static_cast<int>(live.size()); ++n) {
@@ -197,6 +230,13 @@ Status Graph::sort_topologically() {
       if (in == kNoValue) continue;
       const Value& v = values_[in];
       int p = producer[in];
+      if (p == -1 && !view_producers[in].empty()) {
+        for (int vp : view_producers[in]) {
+          ++pending[n];
+          users[vp].push_back(n);
+        }
+        continue;
+      }
       if (p == -1) {
         if (!v.is_constant() && !is_graph_input(in)) {
           return invalid_model("input '" + v.name + "' of node '" + live[n].name +

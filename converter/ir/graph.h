@@ -58,6 +58,7 @@ inline constexpr const char* kSigmoid = "Sigmoid";
 inline constexpr const char* kSwish = "Swish";
 inline constexpr const char* kUpsample = "Upsample";
 inline constexpr const char* kWeightedSum = "WeightedSum";
+inline constexpr const char* kCopy = "Copy";
 }  // namespace egp_op
 
 // Mirrors egp.fbs Activation; stored as the int attribute "activation" on egp ops.
@@ -69,6 +70,20 @@ enum class FuseInput : int64_t { kIdentity = 0, kUpsample2x = 1, kMaxPool3x3s2 =
 
 // Mirrors egp.fbs PadValue; the int attribute "pad_value" of MaxPool2D.
 enum class PadValue : int64_t { kZero = 0, kNegInf = 1 };
+
+// One block of an egp Copy (egp.fbs CopyPiece), as stored in the ints attribute "pieces":
+// [input, rank, src_offset, dst_offset, dims..., src_strides..., dst_strides...] per piece.
+struct CopyPieceAttr {
+  int64_t input = 0;
+  Shape dims;
+  int64_t src_offset = 0;
+  std::vector<int64_t> src_strides;
+  int64_t dst_offset = 0;
+  std::vector<int64_t> dst_strides;
+};
+void encode_copy_piece(int64_t input, const Shape& dims, int64_t src_offset, const std::vector<int64_t>& src_strides,
+                       int64_t dst_offset, const std::vector<int64_t>& dst_strides, std::vector<int64_t>* encoded);
+std::vector<CopyPieceAttr> decode_copy_pieces(const std::vector<int64_t>& encoded);
 
 struct Node {
   std::string name;
@@ -106,6 +121,8 @@ class Graph {
   bool nhwc = false;  // set by convert_to_nhwc: 4-D shapes are NHWC, weights OHWI
   std::vector<ValueId> inputs;
   std::vector<ValueId> outputs;
+  // How each head output is produced (fast head path or general data movement), for --dump.
+  std::map<ValueId, std::string> output_paths;
 
   // Values.
   ValueId add_value(Value v);

@@ -234,7 +234,7 @@ bool is_evaluable(const Node& node) {
   static const std::set<std::string> kOps = {
       "Constant", "ConstantOfShape", "Identity", "Cast",  "Concat",    "Slice", "Reshape",
       "Transpose", "Shape",          "Gather",   "Unsqueeze", "Squeeze", "Flatten", "Relu",
-      "Sigmoid",  "ReduceSum",       "Add",      "Sub",   "Mul",       "Div"};
+      "Sigmoid",  "ReduceSum",       "Add",      "Sub",   "Mul",       "Div",     "Expand", "Equal", "Where"};
   return node.domain == Domain::kOnnx && kOps.count(node.op_type) != 0;
 }
 
@@ -298,14 +298,35 @@ Status evaluate_node(const Graph& graph, int index, std::vector<TensorData>* out
     return eval_gather(node, *a, *input(1), out_shape, out);
   }
   if (op == "ReduceSum") return eval_reduce_sum(graph, index, *a, out_shape, out);
+  if (op == "Expand") {
+    *out = make_like(a->type, out_shape);
+    for (int64_t i = 0; i < out->numel(); ++i) copy_element(*a, broadcast_index(i, out_shape, a->dims), out, i);
+    return Status::ok_status();
+  }
   if (op == "Relu" || op == "Sigmoid") {
     if (a->type != ElemType::kFloat32) return unsupported(op + " on integers");
     *out = *a;
     for (float& v : out->floats) v = op == "Relu" ? std::max(v, 0.0f) : 1.0f / (1.0f + std::exp(-v));
     return Status::ok_status();
   }
-  // Binary arithmetic.
   if (!input(1)) return invalid_model("missing second input of " + graph.describe_node(index));
+  if (op == "Equal" || op == "Where") {
+    const TensorData* b = input(1);
+    const TensorData* c = op == "Where" ? input(2) : nullptr;
+    if (op == "Where" && (!c || b->type != c->type)) return invalid_model("Where operands on " + graph.describe_node(index));
+    *out = make_like(op == "Equal" ? ElemType::kBool : b->type, out_shape);
+    for (int64_t i = 0; i < out->numel(); ++i) {
+      const int64_t ia = broadcast_index(i, out_shape, a->dims), ib = broadcast_index(i, out_shape, b->dims);
+      if (op == "Equal") {
+        out->ints[i] = a->as_double(ia) == b->as_double(ib);
+      } else {
+        const bool pick = a->as_double(ia) != 0.0;
+        copy_element(pick ? *b : *c, pick ? ib : broadcast_index(i, out_shape, c->dims), out, i);
+      }
+    }
+    return Status::ok_status();
+  }
+  // Binary arithmetic.
   return eval_binary(op, *a, *input(1), out_shape, out);
 }
 

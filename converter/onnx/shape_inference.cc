@@ -388,6 +388,55 @@ Status infer_squeeze(Ctx& c) {
   return Status::ok_status();
 }
 
+// Split-2/11 take the sizes as an attribute, Split-13 as an optional constant input; without
+// either the axis is cut into equal parts, one per output.
+Status infer_split(Ctx& c) {
+  const Node& n = c.node();
+  const Shape& x = c.shape(0);
+  int64_t axis;
+  if (!normalize_axis(n.attr_int("axis", 0), static_cast<int64_t>(x.size()), &axis)) return c.bad("axis");
+  std::vector<int64_t> sizes = n.attr_ints("split");
+  if (c.has_input(1)) {
+    const TensorData* s = c.constant(1);
+    if (!s) return unsupported("non-constant split sizes on " + c.graph.describe_node(c.index));
+    sizes.clear();
+    for (int64_t i = 0; i < s->numel(); ++i) sizes.push_back(s->as_int(i));
+  }
+  const int64_t parts = static_cast<int64_t>(n.outputs.size());
+  if (sizes.empty()) {
+    if (parts == 0 || x[axis] % parts != 0) return c.bad("axis does not split into equal parts");
+    sizes.assign(parts, x[axis] / parts);
+  }
+  if (static_cast<int64_t>(sizes.size()) != parts) return c.bad("split sizes do not match the outputs");
+  int64_t total = 0;
+  for (int64_t s : sizes) {
+    if (s < 0 || s > x[axis]) return c.bad("split size out of range");
+    total += s;
+  }
+  if (total != x[axis]) return c.bad("split sizes do not add up to the axis");
+  for (size_t i = 0; i < sizes.size(); ++i) {
+    Shape out = x;
+    out[axis] = sizes[i];
+    c.out(i, out, c.in(0).type);
+  }
+  return Status::ok_status();
+}
+
+Status infer_expand(Ctx& c) {
+  const TensorData* target = c.constant(1);
+  if (!target) return unsupported("non-constant shape input on " + c.graph.describe_node(c.index));
+  Shape shape;
+  for (int64_t i = 0; i < target->numel(); ++i) {
+    const int64_t d = target->as_int(i);
+    if (d < 0 || d > kMaxElements) return c.bad("expand dimension out of range");
+    shape.push_back(d);
+  }
+  Shape out;
+  if (!broadcast_shapes(c.shape(0), shape, &out)) return c.bad("shape does not broadcast");
+  c.out(0, out, c.in(0).type);
+  return Status::ok_status();
+}
+
 Status infer_flatten(Ctx& c) {
   const Shape& x = c.shape(0);
   int64_t axis = c.node().attr_int("axis", 1);
@@ -405,6 +454,24 @@ Status infer_binary(Ctx& c) {
   Shape out;
   if (!broadcast_shapes(c.shape(0), c.shape(1), &out)) return c.bad("operand shapes do not broadcast");
   c.out(0, out, c.in(0).type);
+  return Status::ok_status();
+}
+
+// Equal and Where appear in torch's shape arithmetic for expand(); they only ever fold.
+Status infer_equal(Ctx& c) {
+  EGP_RETURN_IF_ERROR(infer_binary(c));
+  c.out(0, c.graph.value(c.node().outputs[0]).shape, ElemType::kBool);
+  return Status::ok_status();
+}
+
+Status infer_where(Ctx& c) {
+  if (c.input_count() != 3 || !c.has_input(1) || !c.has_input(2)) return c.bad("Where needs three inputs");
+  if (c.in(1).type != c.in(2).type) return c.bad("Where operands of different element types");
+  Shape xy, out;
+  if (!broadcast_shapes(c.shape(1), c.shape(2), &xy) || !broadcast_shapes(c.shape(0), xy, &out)) {
+    return c.bad("Where operand shapes do not broadcast");
+  }
+  c.out(0, out, c.in(1).type);
   return Status::ok_status();
 }
 
@@ -491,6 +558,8 @@ const std::map<std::string, Rule>& rules() {
       {"Add", {infer_binary, 2}},
       {"Sub", {infer_binary, 2}},
       {"Div", {infer_binary, 2}},
+      {"Equal", {infer_equal, 2}},
+      {"Where", {infer_where, 3}},
       {"ReduceSum", {infer_reduce_sum, 1}},
       {"Gather", {infer_gather, 2}},
       {"Constant", {infer_constant, 0}},
@@ -506,6 +575,8 @@ const std::map<std::string, Rule>& rules() {
       {"Upsample", {infer_resize, 1}},
       {"Resize", {infer_resize, 1}},
       {"Flatten", {infer_flatten, 1}},
+      {"Split", {infer_split, 1}},
+      {"Expand", {infer_expand, 2}},
   };
   return kRules;
 }

@@ -11,8 +11,10 @@ namespace egp::convert {
 namespace {
 
 bool is_data_movement(const Node& node) {
+  // Single-output ops only: a sigmoid moved above a Split would reach its other outputs too.
   return node.is_onnx("Reshape") || node.is_onnx("Transpose") || node.is_onnx("Concat") || node.is_onnx("Flatten") ||
-         node.is_onnx("Squeeze") || node.is_onnx("Unsqueeze");
+         node.is_onnx("Squeeze") || node.is_onnx("Unsqueeze") || node.is_onnx("Slice") || node.is_onnx("Gather") ||
+         node.is_onnx("Identity");
 }
 
 // Finds the convs feeding `value` through data movement only, each read by nothing else.

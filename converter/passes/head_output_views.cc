@@ -44,7 +44,8 @@ bool match_level(const Graph& graph, ValueId value, int consumer, Level* level) 
 Status head_output_views(Graph& graph) {
   for (ValueId out : std::vector<ValueId>(graph.outputs)) {
     const Shape& shape = graph.value(out).shape;
-    if (shape.size() != 3) continue;
+    // Level slices are consecutive only when nothing precedes the concat axis.
+    if (shape.size() != 3 || shape[0] != 1) continue;
     const int producer = graph.producer(out);
     if (producer < 0) continue;
     std::vector<ValueId> parts;
@@ -78,6 +79,7 @@ Status head_output_views(Graph& graph) {
     }
     if (concat >= 0) graph.kill_node(concat);
     graph.mutable_value(out).flat = true;
+    graph.output_paths[out] = "fast path: " + std::to_string(levels.size()) + " level convs write their slices (views)";
   }
   return Status::ok_status();
 }

@@ -39,6 +39,12 @@ Status fuse_classification_sigmoid(Graph& graph);
 Status merge_translation_head(Graph& graph);
 // Transpose/Reshape/Concat after the head convs -> conv outputs as views of the flat output.
 Status head_output_views(Graph& graph);
+// Sigmoid / Relu after a Transpose or reshape-like op moves before it (an elementwise op commutes
+// with data movement), so it can fuse into the producing conv.
+Status sink_activations(Graph& graph);
+// Every remaining layout op -> strided windows, stored as views where the bytes already line up,
+// else egp Copy (lower_data_movement.cc).
+Status lower_data_movement(Graph& graph);
 // Remaining Add / Mul / Sigmoid -> egp Add / Mul / Sigmoid.
 Status lower_elementwise_ops(Graph& graph);
 // Removes nodes that contribute to no graph output.

@@ -19,7 +19,11 @@ const std::vector<Pass>& default_pipeline() {
       {"fuse_classification_sigmoid", fuse_classification_sigmoid},
       {"merge_translation_head", merge_translation_head},
       {"head_output_views", head_output_views},
+      // The general path for whatever the fast head paths did not match.
+      {"sink_activations", sink_activations},
+      {"fuse_conv_activation_again", fuse_conv_activation},
       {"lower_elementwise_ops", lower_elementwise_ops},
+      {"lower_data_movement", lower_data_movement},
       {"remove_dead_code", remove_dead_code},
       {"check_lowered", check_lowered},
       {"convert_to_nhwc", convert_to_nhwc},

@@ -15,8 +15,11 @@ namespace egp {
 inline constexpr char kFileMagic[8] = {'E', 'G', 'O', 'P', 'O', 'S', 'E', '\0'};
 inline constexpr uint32_t kFileHeaderSize = 64;
 inline constexpr uint32_t kWeightsAlignment = 64;
-// Bumped when the schema gains fields a reader must understand.
-inline constexpr uint32_t kSchemaVersion = 1;
+// Bumped when the schema gains fields a reader must understand. Writers stamp the lowest version
+// a file needs, so files without the newer ops stay readable by older runtimes (and unchanged).
+inline constexpr uint32_t kSchemaVersion = 2;
+inline constexpr uint32_t kSchemaVersionBase = 1;  // every op up to WeightedSum
+inline constexpr uint32_t kSchemaVersionCopy = 2;  // adds Copy
 
 struct FileHeader {
   uint32_t header_size = kFileHeaderSize;

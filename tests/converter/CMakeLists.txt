@@ -18,6 +18,7 @@ egp_add_test_binary(egp_converter_tests
   lowering_passes_test.cc
   emit_test.cc
   tiny_parity_test.cc
+  data_movement_test.cc
   reject_test.cc
   network_test.cc)
 target_link_libraries(egp_converter_tests PRIVATE egp_converter egp_platform egp_status)

@@ -207,6 +207,59 @@ class TinyHead(nn.Module):
         return levels[0], torch.cat(box, dim=1), torch.cat(cls, dim=1).sigmoid(), torch.cat(trans, dim=1)
 
 
+class TinyHeadGeneral(TinyHead):
+    """TinyHead's function written the way refactored heads write it, none of which the fast
+    head path matches: box via a 5-D view permuted to NHWC, class with the sigmoid after the
+    permute and a Gather on the class axis, translation concatenating the levels of xy and of z
+    first and joining them afterwards, and a joint pose tensor cut back with Split and Slice."""
+
+    def forward(self, x):
+        p3 = swish(self.p3(x))
+        levels = [p3, swish(self.p4(p3))]
+        box, cls, xy, z = [], [], [], []
+        for f in levels:
+            b = self.box(f)
+            n, _, h, w = b.shape
+            box.append(b.view(n, self.ANCHORS, 4, h, w).permute(0, 3, 4, 1, 2).reshape(n, -1, 4))
+            c = self.cls(f).permute(0, 2, 3, 1).sigmoid()
+            c = c.reshape(n, h, w, self.ANCHORS, 1)[:, :, :, :, 0]
+            cls.append(c.reshape(n, -1, 1))
+            xy.append(self.txy(f).flatten(2).transpose(1, 2).reshape(n, -1, 2))
+            z.append(self.tz(f).permute(0, 2, 3, 1).reshape(n, -1, 1))
+        trans = torch.cat((torch.cat(xy, dim=1), torch.cat(z, dim=1)), dim=2)
+        pose = torch.cat((torch.cat(box, dim=1), trans), dim=2)
+        box_out, trans_out = torch.split(pose, [4, 3], dim=2)
+        return levels[0], box_out, torch.cat(cls, dim=1), trans_out[:, :, 0:3]
+
+
+class DataMovement(nn.Module):
+    """Layout ops between convs, on NCHW activations the runtime stores NHWC: a channel Gather
+    (not a progression), a spatial transpose, a channel concat and a channel Split, a slice
+    broadcast back by Expand, a squeezed channel unsqueezed again, and an NCHW flatten (not one
+    strided window over NHWC bytes)."""
+
+    def __init__(self):
+        super().__init__()
+        self.stem = SameConv(3, 8, 3, stride=4)
+        self.after_gather = SameConv(3, 4, 1)
+        self.after_transpose = SameConv(8, 4, 3)
+        self.after_concat = SameConv(16, 4, 1)
+        self.after_split = SameConv(5, 4, 1)
+        self.after_unsqueeze = SameConv(1, 4, 3)
+
+    def forward(self, x):
+        x = swish(self.stem(x))
+        gathered = self.after_gather(x[:, [3, 0, 5]])
+        transposed = self.after_transpose(x.transpose(2, 3))
+        concat = self.after_concat(torch.cat((x, swish(x)), dim=1))
+        _, rest = torch.split(x, [3, 5], dim=1)
+        split = self.after_split(rest)
+        corner = x[:, :, :1, :1].expand(x.shape) + x
+        plane = self.after_unsqueeze(x[:, 2].unsqueeze(1))
+        flat = x.reshape(1, -1, 4)
+        return gathered, transposed, concat, split, corner, plane, flat
+
+
 class Unsupported(nn.Module):
     """An op the converter does not know (Elu)."""
 
@@ -238,6 +291,8 @@ MODELS = {
     "se_block": (SEBlock, ["out"], False),
     "conv_bn": (ConvBatchNorm, ["out"], True),
     "tiny_head": (TinyHead, ["feat", "regression", "classification", "translation_raw"], False),
+    "tiny_head_general": (TinyHeadGeneral, ["feat", "regression", "classification", "translation_raw"], False),
+    "data_movement": (DataMovement, ["gathered", "transposed", "concat", "split", "corner", "plane", "flat"], False),
 }
 
 

@@ -58,6 +58,14 @@ TEST_CASE("parity: two-level heads (views, class sigmoid, merged translation)") 
   check_model_parity("tiny_head_op9");
   check_model_parity("tiny_head_op13");
 }
+TEST_CASE("parity: the same heads written another way take the general path") {
+  check_model_parity("tiny_head_general_op9");
+  check_model_parity("tiny_head_general_op13");
+}
+TEST_CASE("parity: gather, transpose, concat, split, expand, unsqueeze and flatten between convs") {
+  check_model_parity("data_movement_op9");
+  check_model_parity("data_movement_op13");
+}
 
 }  // namespace
 }  // namespace egp::test

@@ -7,6 +7,7 @@ add_executable(egp_kernel_tests
   global_avg_pool_test.cc
   maxpool2d_zero_test.cc
   sigmoid_test.cc
+  strided_copy_test.cc
   swish_test.cc
   upsample2x_nearest_test.cc
   weighted_sum_test.cc

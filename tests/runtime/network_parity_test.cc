@@ -93,7 +93,10 @@ TEST_CASE("every converted export matches the PyTorch reference at 1 and 2 threa
     ++found;
     SUBCASE(entry.path().stem().string().c_str()) { check_variant(entry.path(), models); }
   }
-  CHECK_MESSAGE(found >= kExpectedVariants, "only " << found << " converted models in " << converted
+  // The corpus of equivalent exports says its own size.
+  const std::string expected_env = env_or_empty("EGP_EXPECTED_VARIANTS");
+  const int expected = expected_env.empty() ? kExpectedVariants : std::atoi(expected_env.c_str());
+  CHECK_MESSAGE(found >= expected, "only " << found << " converted models in " << converted
                                                     << "; run tools/export_test_models.py and the convert_test_models test");
 }
 

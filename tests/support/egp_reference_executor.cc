@@ -36,6 +36,24 @@ int64_t same_pad_begin(int64_t size, int64_t kernel, int64_t stride) {
 
 Status bad(const std::string& what) { return invalid_model("reference executor: " + what); }
 
+// Calls f(source index, destination index) for every element of a Copy piece.
+template <class F>
+void for_each_copy_index(const fb::CopyPiece& p, F&& f) {
+  const int rank = static_cast<int>(p.dims()->size());
+  int64_t total = 1;
+  for (int d = 0; d < rank; ++d) total *= p.dims()->Get(d);
+  for (int64_t flat = 0; flat < total; ++flat) {
+    int64_t rest = flat, src = p.src_offset(), dst = p.dst_offset();
+    for (int d = rank - 1; d >= 0; --d) {
+      const int64_t i = rest % p.dims()->Get(d);
+      rest /= p.dims()->Get(d);
+      src += i * p.src_strides()->Get(d);
+      dst += i * p.dst_strides()->Get(d);
+    }
+    f(src, dst);
+  }
+}
+
 }  // namespace
 
 Status ReferenceExecutor::load_file(const std::string& path) {
@@ -174,6 +192,33 @@ Status ReferenceExecutor::validate() {
       case fb::OpParams::Upsample:
         if (n_in != 1) return bad("unary op arity");
         break;
+      case fb::OpParams::Copy: {
+        // Every address in range, and every output element written exactly once.
+        const auto* pieces = op->params_as_Copy()->pieces();
+        if (!pieces) return bad("Copy without pieces");
+        std::vector<int> writes(static_cast<size_t>(numel(out)), 0);
+        for (const fb::CopyPiece* p : *pieces) {
+          if (p->input() < 0 || p->input() >= static_cast<int>(n_in) || !p->dims() || !p->src_strides() ||
+              !p->dst_strides() || p->src_strides()->size() != p->dims()->size() ||
+              p->dst_strides()->size() != p->dims()->size() || p->dims()->size() == 0 || p->dims()->size() > 6) {
+            return bad("Copy piece layout");
+          }
+          const int64_t in_n = numel(op->inputs()->Get(p->input()));
+          bool ok = true;
+          for_each_copy_index(*p, [&](int64_t src, int64_t dst) {
+            if (src < 0 || src >= in_n || dst < 0 || dst >= numel(out)) {
+              ok = false;
+            } else {
+              ++writes[static_cast<size_t>(dst)];
+            }
+          });
+          if (!ok) return bad("Copy piece outside its tensors");
+        }
+        for (int w : writes) {
+          if (w != 1) return bad("Copy does not write every output element exactly once");
+        }
+        break;
+      }
       default:
         return bad("unknown op type");
     }
@@ -397,6 +442,12 @@ Status ReferenceExecutor::run_op(int index) {
       for (size_t i = 0; i < acc.size(); ++i) out[i] = static_cast<float>(activate(acc[i], p->activation()));
       return Status::ok_status();
     }
+    case fb::OpParams::Copy:
+      for (const fb::CopyPiece* p : *op->params_as_Copy()->pieces()) {
+        const float* src = tensor_data(op->inputs()->Get(p->input()));
+        for_each_copy_index(*p, [&](int64_t s, int64_t d) { out[d] = src[s]; });
+      }
+      return Status::ok_status();
     default:
       return bad("unknown op type");
   }
