@@ -84,6 +84,20 @@ ls '${EGP_CONVERTED_DIR}' | grep -c egp")
     add_test(NAME cortex_a53/network_parity/${first} COMMAND egp_network_parity_tests --subcase=${first})
     set_tests_properties(cortex_a53/network_parity/${first} PROPERTIES FIXTURES_REQUIRED converted_models
                          ENVIRONMENT "${parity_env};${EGP_A53_ENV}" LABELS cortex_a53)
+    # One export of the corpus of equivalent exports, whose translation head takes the general
+    # data-movement path (an egp Copy), with the NEON kernels.
+    set(EGP_EMULATED_EQUIVALENT "equiv_level_join_after_op13_256" CACHE STRING
+        "The equivalent export (tools/export_equivalents.py) the emulated parity runs")
+    set(equivalent_dir ${CMAKE_BINARY_DIR}/converted_equivalents)
+    add_test(NAME convert_equivalent_models
+             COMMAND bash -c "set -e; rm -rf '${equivalent_dir}'; mkdir -p '${equivalent_dir}'; \
+'${EGP_HOST_EGOPOSE}' convert '${EGP_EQUIVALENT_MODELS_DIR}/${EGP_EMULATED_EQUIVALENT}.onnx' \
+  -o '${equivalent_dir}/${EGP_EMULATED_EQUIVALENT}.egp' >/dev/null")
+    set_tests_properties(convert_equivalent_models PROPERTIES FIXTURES_SETUP converted_equivalents)
+    add_test(NAME equivalent_exports_parity/${EGP_EMULATED_EQUIVALENT} COMMAND egp_network_parity_tests)
+    set_tests_properties(equivalent_exports_parity/${EGP_EMULATED_EQUIVALENT} PROPERTIES
+                         FIXTURES_REQUIRED converted_equivalents
+                         ENVIRONMENT "EGP_MODELS_DIR=${EGP_EQUIVALENT_MODELS_DIR};EGP_CONVERTED_DIR=${equivalent_dir};EGP_EXPECTED_VARIANTS=1;EGP_FORCE_ISA=neon")
   else()
     message(WARNING "egopose: EGP_HOST_EGOPOSE is not set, so the ARM64 build runs no network parity "
                     "(tools/build.sh arm64 sets it to the release build's egopose)")

@@ -22,6 +22,7 @@ Layouts (see LAYOUTS):
                                                [--jobs N] [--list]
 """
 import argparse
+import contextlib
 import hashlib
 import os
 import sys
@@ -43,24 +44,31 @@ SIZE = 256
 
 
 def corpus():
-    """(layout, opset, size, keep_bn, fold) for every entry, sized for CI."""
-    entries = [(SWEEP_LAYOUT, op, SIZE, False, True) for op in range(9, 18)]
-    entries += [(layout, op, SIZE, False, True) for layout in LAYOUTS[1:] for op in (9, 13)]
-    entries += [(SWEEP_LAYOUT, 13, SIZE, False, False),  # torch's shape arithmetic left in the graph
-                ("reordered_logits", 11, SIZE, False, False),
-                ("nhwc_after_reshape", 13, SIZE, True, True)]  # BatchNormalization kept
+    """(layout, opset, size, keep_bn, fold, static_pads) for every entry, sized for CI.
+
+    Most entries write each pad as one constant Pad (static_pads, what an onnx-simplifier pass
+    leaves): at opset >= 11 torch's own per-pad subgraphs triple the export time (83 s instead
+    of 25 s of CPU), and tools/export_test_models.py already covers them at every opset. The
+    entries without constant folding keep torch's subgraphs, the hardest form to fold.
+    """
+    entries = [(SWEEP_LAYOUT, op, SIZE, False, True, True) for op in range(9, 18)]
+    entries += [(layout, op, SIZE, False, True, True) for layout in LAYOUTS[1:] for op in (9, 13)]
+    entries += [(SWEEP_LAYOUT, 13, SIZE, False, False, False),  # torch's shape arithmetic left in
+                ("reordered_logits", 11, SIZE, False, False, False),
+                ("nhwc_after_reshape", 13, SIZE, True, True, True)]  # BatchNormalization kept
     return entries
 
 
-def entry_name(layout, opset, size, keep_bn, fold):
-    return f"equiv_{layout}_op{opset}_{size}" + ("_bn" if keep_bn else "") + ("" if fold else "_nofold")
+def entry_name(layout, opset, size, keep_bn, fold, static_pads):
+    return (f"equiv_{layout}_op{opset}_{size}" + ("_bn" if keep_bn else "") + ("" if fold else "_nofold") +
+            ("_sp" if static_pads and opset >= 11 else ""))
 
 
 # The code that shapes an export's bytes; a change to any of it re-exports the corpus.
 def code_hash():
     h = hashlib.sha256()
-    sources = sorted((ROOT / "tools" / "model").glob("*.py")) + [ROOT / "tools" / "export_equivalents.py",
-                                                                ROOT / "tools" / "export_onnx.py"]
+    sources = sorted((ROOT / "tools" / "model").glob("*.py")) + [ROOT / "tools" / p for p in (
+        "export_equivalents.py", "export_onnx.py", "onnx_static_pad.py")]
     for path in sources:
         h.update(path.name.encode())
         h.update(path.read_bytes())
@@ -172,8 +180,9 @@ def export_entry(task):
     import torch
 
     from tools import export_onnx as ex
-    layout, opset, size, keep_bn, fold, out_dir, stamp_value = task
-    name = entry_name(layout, opset, size, keep_bn, fold)
+    from tools.onnx_static_pad import static_pad_symbolic
+    layout, opset, size, keep_bn, fold, static_pads, out_dir, stamp_value = task
+    name = entry_name(layout, opset, size, keep_bn, fold, static_pads)
     out = Path(out_dir)
     t0 = time.perf_counter()
     torch.manual_seed(0)
@@ -186,7 +195,8 @@ def export_entry(task):
     np.save(out / f"{name}.input.npy", sample.numpy())
     np.savez(out / f"{name}.reference.npz", **outputs)
     training = torch.onnx.TrainingMode.PRESERVE if keep_bn else torch.onnx.TrainingMode.EVAL
-    with warnings.catch_warnings():
+    pads = static_pad_symbolic(opset) if static_pads else contextlib.nullcontext()
+    with warnings.catch_warnings(), pads:
         warnings.simplefilter("ignore")  # tracer notes on SAME padding's static sizes, as in export_onnx
         torch.onnx.export(variant, sample, str(out / f"{name}.onnx"), opset_version=opset, training=training,
                           input_names=[ex.INPUT_NAME], output_names=names, do_constant_folding=fold)

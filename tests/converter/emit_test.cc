@@ -25,13 +25,24 @@ std::vector<uint8_t> convert_to_bytes(const std::string& path, ConvertReport* re
   return bytes;
 }
 
+TEST_CASE("emit: a graph with a Copy op is stamped with the schema version that added it") {
+  ConvertReport report;
+  const std::vector<uint8_t> file = convert_to_bytes(pass_model("tiny_head_general_op13"), &report);
+  REQUIRE(report.egp_op_counts.count("Copy") == 1);
+  FileHeader h;
+  REQUIRE(decode_file_header(file.data(), file.size(), &h));
+  CHECK(h.schema_version == kSchemaVersionCopy);
+  CHECK(fb::GetModel(file.data() + h.graph_offset)->schema_version() == kSchemaVersionCopy);
+}
+
 TEST_CASE("emit: header, verified flatbuffer, aligned weights segment") {
   ConvertReport report;
   const std::vector<uint8_t> file = convert_to_bytes(pass_model("tiny_head_op13"), &report);
   FileHeader h;
   REQUIRE(decode_file_header(file.data(), file.size(), &h));
   CHECK(h.header_size == kFileHeaderSize);
-  CHECK(h.schema_version == kSchemaVersion);
+  // Without a Copy op the file keeps the version older runtimes read.
+  CHECK(h.schema_version == kSchemaVersionBase);
   CHECK(h.graph_offset == kFileHeaderSize);
   CHECK(h.weights_offset % kWeightsAlignment == 0);
   CHECK(h.weights_offset >= h.graph_offset + h.graph_size);
@@ -39,7 +50,7 @@ TEST_CASE("emit: header, verified flatbuffer, aligned weights segment") {
   flatbuffers::Verifier verifier(file.data() + h.graph_offset, h.graph_size);
   REQUIRE(fb::VerifyModelBuffer(verifier));
   const fb::Model* model = fb::GetModel(file.data() + h.graph_offset);
-  CHECK(model->schema_version() == kSchemaVersion);
+  CHECK(model->schema_version() == kSchemaVersionBase);
   CHECK(model->producer()->str().find("egopose convert") == 0);
   for (const fb::Buffer* b : *model->buffers()) {
     CHECK(b->offset() % kWeightsAlignment == 0);

@@ -271,6 +271,30 @@ class Unsupported(nn.Module):
         return F.elu(self.conv(x))
 
 
+class ConcatConstant(nn.Module):
+    """A concat of an activation with a constant tensor: data movement the runtime cannot do
+    (Copy moves activations only), so it must be rejected, not converted."""
+
+    def __init__(self):
+        super().__init__()
+        self.conv = SameConv(3, 8, 3)
+        self.register_buffer("extra", torch.ones(1, 2, SIZE, SIZE))
+
+    def forward(self, x):
+        return torch.cat((self.conv(x), self.extra), dim=1)
+
+
+class CastToInt(nn.Module):
+    """Data movement on an activation cast to integers: not a float tensor the runtime stores."""
+
+    def __init__(self):
+        super().__init__()
+        self.conv = SameConv(3, 8, 3)
+
+    def forward(self, x):
+        return self.conv(x).to(torch.int64).transpose(2, 3).to(torch.float32)
+
+
 class Dilated(nn.Module):
     """A known op with an unsupported attribute (Conv dilations=2)."""
 
@@ -346,6 +370,8 @@ def main(argv):
     sample = torch.randn(1, 3, SIZE, SIZE)
     export(Unsupported().eval(), sample, out_dir / "unsupported_op.onnx", 13, ["out"])
     export(Dilated().eval(), sample, out_dir / "unsupported_attribute.onnx", 13, ["out"])
+    export(ConcatConstant().eval(), sample, out_dir / "concat_constant.onnx", 13, ["out"])
+    export(CastToInt().eval(), sample, out_dir / "cast_to_int.onnx", 13, ["out"])
     export(ConvSwish().eval(), sample, out_dir / "dynamic_input.onnx", 13, ["out"], dynamic=True)
     export(ConvSwish().eval(), torch.randn(1, 3, 96, 96), out_dir / "size_96.onnx", 13, ["out"])
     (out_dir / "pass_models.stamp").write_text("ok\n")

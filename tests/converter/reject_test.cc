@@ -53,6 +53,17 @@ Status convert_expecting_failure(const std::string& input) {
   return s;
 }
 
+TEST_CASE("reject: data movement the runtime cannot do names the node and its op, and writes nothing") {
+  const Status constant = convert_expecting_failure(pass_model("concat_constant"));
+  CHECK(constant.code() == StatusCode::kUnsupported);
+  CHECK_MESSAGE(constant.message().find("(Concat, inputs: ") != std::string::npos, constant.message());
+  CHECK_MESSAGE(constant.message().find("data movement of a constant") != std::string::npos, constant.message());
+  // An integer activation: the Cast stays ONNX and check_lowered names it.
+  const Status cast = convert_expecting_failure(pass_model("cast_to_int"));
+  CHECK(cast.code() == StatusCode::kUnsupported);
+  CHECK_MESSAGE(cast.message().find("(Cast, inputs: ") != std::string::npos, cast.message());
+}
+
 TEST_CASE("reject: an unsupported op names the node, its op type and its input shapes") {
   const Status s = convert_expecting_failure(pass_model("unsupported_op"));
   CHECK(s.code() == StatusCode::kUnsupported);
