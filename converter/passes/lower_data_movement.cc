@@ -50,8 +50,10 @@ class Lowering {
       EGP_RETURN_IF_ERROR(lower(n, &handled));
       if (handled) g_.kill_node(n);
     }
-    for (const auto& [v, view] : std::map<ValueId, StridedView>(pending_)) {
-      if (g_.is_graph_output(v) || !g_.consumers(v).empty()) store(v, view);
+    std::vector<ValueId> values;
+    for (const auto& entry : pending_) values.push_back(entry.first);
+    for (ValueId v : values) {  // looked up each time: rebase() retargets the windows
+      if (g_.is_graph_output(v) || !g_.consumers(v).empty()) store(v, pending_.at(v));
     }
     return Status::ok_status();
   }
@@ -100,7 +102,7 @@ class Lowering {
     } else if (op == "Slice") {
       SliceRange range;
       EGP_RETURN_IF_ERROR(resolve_slice(g_, n, &range));
-      pending_[out] = slice_view(in, range.start, range.step, range.count);
+      pending_[out] = sliced(node.inputs[0], in, range.start, range.step, range.count);
     } else if (op == "Expand") {
       pending_[out] = expand_view(in, out_shape);
     } else if (op == "Gather") {
@@ -176,13 +178,34 @@ class Lowering {
       if (s.size() != in.shape.size()) return invalid_model("Split output rank on " + g_.describe_node(n));
       std::vector<int64_t> start(in.shape.size(), 0), steps(in.shape.size(), 1);
       start[axis] = begin;
-      pending_[o] = slice_view(in, start, steps, s);
+      pending_[o] = sliced(node.inputs[0], in, start, steps, s);
       name_[o] = node.name;
       begin += s[axis];
     }
     if (begin > in.shape[axis]) return invalid_model("Split sizes exceed the input on " + g_.describe_node(n));
     *handled = true;
     return Status::ok_status();
+  }
+
+  // A slice of a Concat output that lies within one of its inputs reads that input (so a tensor
+  // joined and cut apart again costs nothing; the Concat may then be dead code).
+  StridedView sliced(ValueId value, const StridedView& view, const std::vector<int64_t>& start,
+                     const std::vector<int64_t>& step, const Shape& count) const {
+    auto it = concat_parts_.find(value);
+    if (it != concat_parts_.end()) {
+      const int64_t axis = it->second.axis;
+      bool plain = true;
+      for (size_t d = 0; d < view.shape.size(); ++d) {
+        plain &= step[d] == 1 && (static_cast<int64_t>(d) == axis || (start[d] == 0 && count[d] == view.shape[d]));
+      }
+      for (const auto& [begin, part] : it->second.parts) {
+        if (!plain || start[axis] < begin || start[axis] + count[axis] > begin + part.shape[axis]) continue;
+        std::vector<int64_t> local = start;
+        local[axis] -= begin;
+        return slice_view(part, local, step, count);
+      }
+    }
+    return slice_view(view, start, step, count);
   }
 
   // Each input's slice of the output; as views of the output where every slice is contiguous.
@@ -196,8 +219,11 @@ class Lowering {
     std::vector<Piece> pieces;
     bool contiguous = can_be_view_base(out);
     int64_t at = 0;
+    ConcatParts& record = concat_parts_[out];
+    record.axis = axis;
     for (ValueId in : node.inputs) {
       const StridedView v = view_of(in);
+      record.parts.emplace_back(at, v);
       pieces.push_back({v, at * t[axis], t});
       contiguous &= is_contiguous(v.shape, t);
       at += v.shape[axis];
@@ -247,9 +273,34 @@ class Lowering {
         note_output(v, "general path: the producer writes the output (a view)");
         return;
       }
+      if (rebase(view.base, v)) return;
     }
     add_copy(name_.count(v) ? name_[v] : g_.value(v).name, v, {{view, 0, t}});
     note_output(v, "general path: Copy");
+  }
+
+  // A value assembled from views whose bytes are exactly v's: its views become v's (same
+  // offsets) and everything reading it reads v. Only when no reader depends on its shape.
+  bool rebase(ValueId base, ValueId v) {
+    if (!view_bases_.count(base) || g_.is_graph_output(base) || g_.is_graph_input(base) || !can_be_view_base(v) ||
+        view_bases_.count(v) || g_.producer(v) >= 0) {
+      return false;
+    }
+    for (int reader : g_.consumers(base)) {
+      if (!g_.node(reader).is_egp(egp_op::kCopy) && g_.value(base).shape != g_.value(v).shape) return false;
+    }
+    for (ValueId w = 0; w < g_.value_count(); ++w) {
+      if (g_.value(w).view_of == base) g_.mutable_value(w).view_of = v;
+    }
+    for (auto& entry : pending_) {
+      if (entry.second.base == base) entry.second.base = v;
+    }
+    g_.replace_uses(base, v);
+    view_bases_.erase(base);
+    view_bases_.insert(v);
+    g_.output_paths.erase(base);
+    note_output(v, "general path: producers write views of the output");
+    return true;
   }
 
   bool is_contiguous(const Shape& dims, const std::vector<int64_t>& strides) const {
@@ -310,7 +361,13 @@ class Lowering {
     if (g_.is_graph_output(v)) g_.output_paths[v] = path;
   }
 
+  struct ConcatParts {
+    int64_t axis = 0;
+    std::vector<std::pair<int64_t, StridedView>> parts;  // (first index on the axis, input)
+  };
+
   Graph& g_;
+  std::map<ValueId, ConcatParts> concat_parts_;
   std::map<ValueId, StridedView> pending_;  // movement outputs, not stored (yet)
   std::map<ValueId, std::string> name_;     // the ONNX node each came from
   std::set<ValueId> view_bases_;

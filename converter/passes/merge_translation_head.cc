@@ -1,7 +1,8 @@
 // Translation head merge. Per level the export computes
 //   Concat(axis=2)(Reshape[1,M,2](Transpose(pw_xy(dw_xy(f)))), Reshape[1,M,1](Transpose(pw_z(dw_z(f)))))
 // i.e. two SeparableConvBlocks on the same feature f whose outputs are interleaved per anchor as
-// [dx, dy, tz]. This pass makes that ONE pointwise conv whose output channels are already in
+// [dx, dy, tz]. (Any layout ops that leave the conv's NHWC bytes in place may stand for the
+// Transpose + Reshape: a 5-D view permuted, flatten then transpose, see match_branch.) This pass makes that ONE pointwise conv whose output channels are already in
 // the interleaved order, so translation_raw can be written directly by a single conv per level.
 //
 // The xy and z blocks have their own depthwise weights, so the pointwise inputs differ. The two
@@ -14,14 +15,21 @@
 
 #include "converter/passes/passes.h"
 #include "converter/passes/pattern_utils.h"
+#include "converter/passes/strided_view.h"
 
 namespace egp::convert {
 namespace {
 
 struct Branch {
-  int reshape, transpose, pointwise, depthwise = -1;
+  int reshape, transpose, pointwise, depthwise = -1;  // reshape: next to the concat, transpose: next to the conv
+  std::vector<int> movement;  // every layout op between the conv and the concat
   int64_t k;  // components per anchor
 };
+
+bool keeps_every_element(const Node& n) {
+  return n.is_onnx("Transpose") || n.is_onnx("Reshape") || n.is_onnx("Flatten") || n.is_onnx("Squeeze") ||
+         n.is_onnx("Unsqueeze") || n.is_onnx("Identity");
+}
 
 bool is_pointwise(const Graph& graph, const Node& n) {
   return n.is_egp(egp_op::kConv2D) && n.activation() == Activation::kNone && n.attr_ints("kernel") == std::vector<int64_t>{1, 1} &&
@@ -39,24 +47,40 @@ bool same_constant(const Graph& graph, ValueId a, ValueId b) {
 
 ValueId optional_input(const Node& n, size_t i) { return i < n.inputs.size() ? n.inputs[i] : kNoValue; }
 
+// value <- layout ops <- pointwise conv, each link read only by the next, where the layout ops
+// leave the conv's stored (NHWC) bytes as they are: value [1,M,k] is then the conv output
+// permuted to NHWC and cut per anchor, however the export spelled that (permute then view, a
+// 5-D view permuted, flatten then transpose, ...).
 bool match_branch(const Graph& graph, ValueId value, int concat, Branch* b) {
-  b->reshape = graph.producer(value);
-  if (b->reshape < 0 || !graph.node(b->reshape).is_onnx("Reshape") || sole_consumer(graph, value) != concat) return false;
   const Shape& r = graph.value(value).shape;
-  if (r.size() != 3) return false;
+  if (r.size() != 3 || r[0] != 1) return false;
   b->k = r[2];
-  const ValueId t = graph.node(b->reshape).inputs[0];
-  b->transpose = graph.producer(t);
-  if (b->transpose < 0 || sole_consumer(graph, t) != b->reshape) return false;
-  const Node& tr = graph.node(b->transpose);
-  if (!tr.is_onnx("Transpose") || tr.attr_ints("perm") != std::vector<int64_t>{0, 2, 3, 1}) return false;
-  const ValueId c = tr.inputs[0];
-  b->pointwise = graph.producer(c);
-  if (b->pointwise < 0 || sole_consumer(graph, c) != b->transpose || !is_pointwise(graph, graph.node(b->pointwise))) {
-    return false;
+  int consumer = concat;
+  ValueId v = value;
+  int p = graph.producer(v);
+  while (p >= 0 && keeps_every_element(graph.node(p)) && sole_consumer(graph, v) == consumer) {
+    b->movement.insert(b->movement.begin(), p);
+    consumer = p;
+    v = graph.node(p).inputs[0];
+    p = graph.producer(v);
   }
-  const int64_t channels = graph.value(c).shape[1];
-  return b->k > 0 && channels % b->k == 0;
+  if (b->movement.empty() || p < 0 || sole_consumer(graph, v) != consumer || !is_pointwise(graph, graph.node(p))) return false;
+  b->pointwise = p;
+  b->transpose = b->movement.front();
+  b->reshape = b->movement.back();
+  StridedView view = whole_value(graph, v);
+  for (int m : b->movement) {
+    const Node& n = graph.node(m);
+    if (n.is_onnx("Transpose")) {
+      view = transpose_view(view, n.attr_ints("perm"));
+    } else if (!reshape_view(view, graph.value(n.outputs[0]).shape, &view)) {
+      return false;
+    }
+  }
+  Value flat;
+  flat.shape = r;
+  const int64_t channels = graph.value(v).shape[1];
+  return is_stored_order(graph, view, stored_strides(flat)) && b->k > 0 && channels % b->k == 0;
 }
 
 // Depthwise producers of every branch's pointwise input: same input, same window, no activation.
@@ -230,8 +254,7 @@ Status merge_translation_head(Graph& graph) {
     const int64_t channels = graph.value(first_in).shape[1];
     const ValueId concat_out = concat.outputs[0];
     for (const Branch& b : branches) {
-      graph.kill_node(b.reshape);
-      graph.kill_node(b.transpose);
+      for (int m : b.movement) graph.kill_node(m);
       graph.kill_node(b.pointwise);
       if (grouped || (!shared && b.depthwise != branches[0].depthwise)) graph.kill_node(b.depthwise);
     }

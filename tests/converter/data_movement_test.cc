@@ -96,12 +96,13 @@ TEST_CASE("lower_data_movement: refactored heads take the general path with view
     CAPTURE(name);
     const ConvertReport r = convert_tiny(name);
     INFO(r.dump);
-    // Box and class level convs write their slices (views); only the joins on the last axis
-    // (xy with z, box with translation) and the slices cut from them are copies.
+    // Box and class level convs write their slices (views), also when box is joined with
+    // translation and cut out again. torch flattens the nested join (box, (xy, z)) into one
+    // Concat, so translation, cut across two of its parts, is copied twice (join, then slice).
     CHECK(r.dump.find("output classification: general path: 2 producers write views, 0 Copy") != std::string::npos);
-    CHECK(r.dump.find("output regression: general path: Copy") != std::string::npos);
+    CHECK(r.dump.find("output regression: general path: producers write views of the output") != std::string::npos);
     CHECK(r.dump.find("output translation_raw: general path: Copy") != std::string::npos);
-    CHECK(count_copies(r) <= 6);
+    CHECK(count_copies(r) == 2);
     // The class sigmoid after the permute moved into the level convs.
     CHECK(r.egp_op_counts.count("Sigmoid") == 0);
   }
