@@ -46,15 +46,16 @@ SIZE = 256
 def corpus():
     """(layout, opset, size, keep_bn, fold, static_pads) for every entry, sized for CI.
 
-    Most entries write each pad as one constant Pad (static_pads, what an onnx-simplifier pass
-    leaves): at opset >= 11 torch's own per-pad subgraphs triple the export time (83 s instead
-    of 25 s of CPU), and tools/export_test_models.py already covers them at every opset. The
-    entries without constant folding keep torch's subgraphs, the hardest form to fold.
+    From opset 11 on every entry writes each pad as one constant Pad (static_pads, what an
+    onnx-simplifier pass leaves): torch's own per-pad subgraphs triple the export time (83 s
+    instead of 25 s of CPU at opset 13, and far more without constant folding), and
+    tools/export_test_models.py already covers them at every opset. Without constant folding
+    torch's shape arithmetic around the head reshapes stays in the graph for the converter.
     """
     entries = [(SWEEP_LAYOUT, op, SIZE, False, True, True) for op in range(9, 18)]
     entries += [(layout, op, SIZE, False, True, True) for layout in LAYOUTS[1:] for op in (9, 13)]
-    entries += [(SWEEP_LAYOUT, 13, SIZE, False, False, False),  # torch's shape arithmetic left in
-                ("reordered_logits", 11, SIZE, False, False, False),
+    entries += [(SWEEP_LAYOUT, 13, SIZE, False, False, True),  # torch's shape arithmetic left in
+                ("reordered_logits", 11, SIZE, False, False, True),
                 ("nhwc_after_reshape", 13, SIZE, True, True, True)]  # BatchNormalization kept
     return entries
 

@@ -108,6 +108,18 @@ TEST_CASE("lower_data_movement: refactored heads take the general path with view
   }
 }
 
+TEST_CASE("sink_activations: a sigmoid and an add between two permutes move above them, the permutes cancel") {
+  for (const std::string name : {"transpose_pair_op9", "transpose_pair_op13"}) {
+    CAPTURE(name);
+    const ConvertReport r = convert_tiny(name);
+    INFO(r.dump);
+    CHECK(count_copies(r) == 0);
+    CHECK(r.egp_op_counts.count("Sigmoid") == 0);  // fused into conv a
+    CHECK(r.egp_op_counts.at("Add") == 1);         // on the NCHW (stored NHWC) conv outputs
+    CHECK(r.egp_op_counts.at("Conv2D") == 3);
+  }
+}
+
 TEST_CASE("lower_data_movement: layout ops between convs convert without any ONNX op left") {
   for (const std::string name : {"data_movement_op9", "data_movement_op13"}) {
     CAPTURE(name);

@@ -260,6 +260,22 @@ class DataMovement(nn.Module):
         return gathered, transposed, concat, split, corner, plane, flat
 
 
+class TransposePair(nn.Module):
+    """NCHW -> NHWC, a sigmoid and an add in NHWC, back to NCHW, into a conv: the sigmoid and the
+    add move above the permute, the two permutes cancel, and no copy is left."""
+
+    def __init__(self):
+        super().__init__()
+        self.a = SameConv(3, 8, 3, stride=4)
+        self.b = SameConv(3, 8, 3, stride=4)
+        self.c = SameConv(8, 4, 1)
+
+    def forward(self, x):
+        a = self.a(x).permute(0, 2, 3, 1).sigmoid()
+        b = self.b(x).permute(0, 2, 3, 1)
+        return self.c((a + b).permute(0, 3, 1, 2))
+
+
 class Unsupported(nn.Module):
     """An op the converter does not know (Elu)."""
 
@@ -316,6 +332,7 @@ MODELS = {
     "conv_bn": (ConvBatchNorm, ["out"], True),
     "tiny_head": (TinyHead, ["feat", "regression", "classification", "translation_raw"], False),
     "tiny_head_general": (TinyHeadGeneral, ["feat", "regression", "classification", "translation_raw"], False),
+    "transpose_pair": (TransposePair, ["out"], False),
     "data_movement": (DataMovement, ["gathered", "transposed", "concat", "split", "corner", "plane", "flat"], False),
 }
 

@@ -62,6 +62,10 @@ TEST_CASE("parity: the same heads written another way take the general path") {
   check_model_parity("tiny_head_general_op9");
   check_model_parity("tiny_head_general_op13");
 }
+TEST_CASE("parity: activations moved above a permute, permutes cancelled") {
+  check_model_parity("transpose_pair_op9");
+  check_model_parity("transpose_pair_op13");
+}
 TEST_CASE("parity: gather, transpose, concat, split, expand, unsqueeze and flatten between convs") {
   check_model_parity("data_movement_op9");
   check_model_parity("data_movement_op13");
