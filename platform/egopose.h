@@ -10,7 +10,8 @@
  *  - Structs passed in or out start with `struct_size`: set it to sizeof(the struct) (the *_init
  *    functions do). The library reads or writes at most struct_size bytes, so a caller built
  *    against a newer, larger version of a struct works with an older library and vice versa
- *    (fields are only ever appended). A struct_size smaller than version 1's is rejected.
+ *    (fields are only ever appended). Any struct_size at least version 1's (the end of the
+ *    struct's last version-1 field) is accepted; a smaller one is rejected.
  *  - Integers are fixed-size; enums are passed as int32_t. Units: pixels, metres, radians, ms.
  *  - Errors: egopose_engine_last_error() gives the message of the most recent failed call on an
  *    engine; egopose_thread_last_error() the one of the most recent failed call without an engine
@@ -25,11 +26,15 @@
 #include <stddef.h>
 #include <stdint.h>
 
+/* egopose.dll exports the functions (EGOPOSE_BUILDING_DLL) and its users import them; code that
+ * links the static library instead defines EGOPOSE_STATIC. */
 #if defined(_WIN32)
 #if defined(EGOPOSE_BUILDING_DLL)
 #define EGOPOSE_API __declspec(dllexport)
-#else
+#elif defined(EGOPOSE_STATIC)
 #define EGOPOSE_API
+#else
+#define EGOPOSE_API __declspec(dllimport)
 #endif
 #else
 #define EGOPOSE_API __attribute__((visibility("default")))
@@ -86,7 +91,8 @@ typedef struct egopose_camera {
 
 typedef struct egopose_options {
   uint32_t struct_size;
-  int32_t threads;           /* inference threads, 1..64; fixed at create */
+  int32_t threads;           /* inference threads: 0 = one per available core (default), or 1..64,
+                                capped at the available cores; fixed at create */
   float score_threshold;     /* default 0.5 */
   float nms_iou;             /* default 0.5 */
   int32_t max_detections;    /* after NMS, default 10 */
@@ -129,6 +135,10 @@ typedef struct egopose_stats {
 
 /* Version and messages. Thread-safe; the strings are static. */
 EGOPOSE_API int32_t egopose_api_version(void);
+/* One line for the app's log: library version, git commit, the kernels' ISA in use, the XNNPACK
+ * build and the CPU features it dispatches on, e.g. "egopose 0.1.0 (git 1a2b3c4); kernels neon;
+ * XNNPACK ae108ef (source build, C kernels); cpu neon fp16arith dot". Thread-safe; static string. */
+EGOPOSE_API const char* egopose_version(void);
 EGOPOSE_API const char* egopose_status_string(egopose_status_t status);
 
 /* Fill a struct with defaults and its struct_size. Thread-safe. Null is ignored. */

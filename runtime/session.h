@@ -21,8 +21,12 @@ namespace egp {
 
 class PreparedOp;
 
+inline constexpr int kMaxSessionThreads = 64;
+
 struct SessionOptions {
-  int threads = 1;                   // 1 = run on the caller's thread
+  // 1 = run on the caller's thread; 0 = one per available core (core_count.h). More threads
+  // than available cores are capped at that count.
+  int threads = 1;
   std::vector<std::string> outputs;  // graph outputs to compute; empty = all
   bool profile = false;              // record the time of every op
 };
@@ -41,6 +45,9 @@ struct OpTiming {
   uint64_t calls = 0;
 };
 
+// The pool size a request for `requested` threads gets (see SessionOptions::threads).
+int effective_threads(int requested);
+
 class Session {
  public:
   static Status create(const Model& model, const SessionOptions& options, std::unique_ptr<Session>* out);
@@ -52,7 +59,8 @@ class Session {
   const TensorView& input() const { return input_; }
   // Copies an NHWC input in and runs. `elements` must match input().elements.
   Status run(const float* nhwc_input, size_t elements);
-  // Runs on whatever input() holds.
+  // Runs on whatever input() holds. A NaN or Inf anywhere in the input is an error (kInvalidArgument,
+  // naming how many and where the first is): XNNPACK's clamps would turn it into finite numbers.
   Status run();
 
   size_t output_count() const { return outputs_.size(); }
@@ -64,8 +72,9 @@ class Session {
   size_t arena_bytes() const { return arena_bytes_; }
   size_t packed_weight_bytes() const { return packed_weight_bytes_; }
   size_t enabled_op_count() const { return ops_.size(); }
+  // The threads it runs on: SessionOptions::threads after effective_threads().
   int threads() const { return threads_; }
-  // Per op type, summed over runs since create (only with SessionOptions::profile).
+  // Per op type, summed over runs since create; empty unless SessionOptions::profile.
   std::vector<OpTiming> profile() const;
 
  private:

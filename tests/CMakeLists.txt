@@ -8,10 +8,61 @@ target_link_libraries(egp_test_support PUBLIC egp_options egp_format egp_platfor
 # message naming the exporter when it is missing.
 set(EGP_TEST_ENV "EGP_MODELS_DIR=${EGP_MODELS_DIR}")
 
+# The real (seeded) network as .egp for the engine, async-engine and C API tests: the fixture
+# real_model converts the opset-9 export, with this build's converter or, in a cross build, with
+# the build machine's egopose (EGP_HOST_EGOPOSE). Without either the fixture fails, and so do
+# the tests that need it: they never skip.
+set(EGP_HOST_EGOPOSE "" CACHE FILEPATH "egopose built for the build machine; converts exports in cross builds")
+set(EGP_REAL_MODEL ${CMAKE_BINARY_DIR}/real_models/egopose_default.egp)
+set(real_model_source ${EGP_MODELS_DIR}/egopose_op9_256.onnx)
+if(EGP_BUILD_CONVERTER)
+  add_test(NAME real_model COMMAND egopose convert ${real_model_source} -o ${EGP_REAL_MODEL})
+elseif(EGP_HOST_EGOPOSE)
+  add_test(NAME real_model COMMAND ${EGP_HOST_EGOPOSE} convert ${real_model_source} -o ${EGP_REAL_MODEL})
+else()
+  add_test(NAME real_model COMMAND ${CMAKE_COMMAND} -E false)
+  message(WARNING "egopose: no converter and no EGP_HOST_EGOPOSE: the real-network tests will fail")
+endif()
+file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/real_models)
+set_tests_properties(real_model PROPERTIES FIXTURES_SETUP real_model)
+
+# egp_add_test_binary(NAME [NEEDS_REAL_MODEL] SOURCES...): one doctest binary, a ctest entry per case.
 function(egp_add_test_binary name)
-  add_executable(${name} ${ARGN})
+  cmake_parse_arguments(arg "NEEDS_REAL_MODEL" "" "" ${ARGN})
+  add_executable(${name} ${arg_UNPARSED_ARGUMENTS})
   target_link_libraries(${name} PRIVATE egp_test_support)
-  doctest_discover_tests(${name} PROPERTIES ENVIRONMENT "${EGP_TEST_ENV}")
+  set(fixture "")
+  if(arg_NEEDS_REAL_MODEL)
+    # A compile definition, not ENVIRONMENT: doctest_discover_tests flattens a list of variables.
+    target_compile_definitions(${name} PRIVATE EGP_REAL_MODEL="${EGP_REAL_MODEL}")
+    set(fixture FIXTURES_REQUIRED real_model)
+  endif()
+  doctest_discover_tests(${name} PROPERTIES ENVIRONMENT "${EGP_TEST_ENV}" ${fixture})
+endfunction()
+
+# egp_add_cli_test(NAME n EXIT code MATCH regex [SECONDS s] [ENVIRONMENT k=v...] [FIXTURES f...]
+#                  COMMAND <egopose arguments...>)
+# Runs the egopose CLI (under the cross emulator, if any) and checks its exit code and that its
+# output matches the regex (support/expect_exit.cmake): every CLI test checks both. SECONDS
+# bounds the run (default 10) so a hang fails. The regex may not hold ';' (CMake would split it).
+function(egp_add_cli_test)
+  cmake_parse_arguments(PARSE_ARGV 0 arg "" "NAME;EXIT;MATCH;SECONDS" "ENVIRONMENT;FIXTURES;COMMAND")
+  if(NOT arg_NAME OR "${arg_EXIT}" STREQUAL "" OR NOT arg_MATCH OR NOT arg_COMMAND)
+    message(FATAL_ERROR "egp_add_cli_test needs NAME, EXIT, MATCH and COMMAND")
+  endif()
+  if(NOT arg_SECONDS)
+    set(arg_SECONDS 10)
+  endif()
+  add_test(NAME ${arg_NAME}
+           COMMAND ${CMAKE_COMMAND} -DEXPECT_EXIT=${arg_EXIT} "-DEXPECT_MATCH=${arg_MATCH}" -DEXPECT_SECONDS=${arg_SECONDS}
+                   -P ${PROJECT_SOURCE_DIR}/tests/support/expect_exit.cmake --
+                   ${CMAKE_CROSSCOMPILING_EMULATOR} $<TARGET_FILE:egopose> ${arg_COMMAND})
+  if(arg_FIXTURES)
+    set_tests_properties(${arg_NAME} PROPERTIES FIXTURES_REQUIRED "${arg_FIXTURES}")
+  endif()
+  if(arg_ENVIRONMENT)
+    set_tests_properties(${arg_NAME} PROPERTIES ENVIRONMENT "${arg_ENVIRONMENT}")
+  endif()
 endfunction()
 
 add_subdirectory(runtime)
@@ -32,11 +83,24 @@ if(EGP_PYTHON_TESTS AND NOT EGP_SANITIZE AND NOT CMAKE_CROSSCOMPILING)
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 endif()
 
+# The library as an app developer gets it: a device-style install (no tests, benchmarks,
+# converter or OpenCV) consumed by a separate CMake project through find_package(egopose) and by
+# pkg-config. Release flavour only: it builds the library a second time.
+if(NOT EGP_SANITIZE AND NOT CMAKE_CROSSCOMPILING)
+  add_test(NAME consumer_package
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.sh ${PROJECT_SOURCE_DIR}
+                   ${CMAKE_BINARY_DIR}/consumer_package ${EGP_REAL_MODEL})
+  set_tests_properties(consumer_package PROPERTIES FIXTURES_REQUIRED real_model TIMEOUT 1800)
+endif()
+
 # The loader fuzzer: clang's libFuzzer in the sanitizer flavour, run for a bounded time from
 # seeds written by make_fuzz_seeds.
 if(EGP_SANITIZE AND CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   add_executable(egp_make_fuzz_seeds fuzz/make_fuzz_seeds.cc support/egp_builder.cc support/tiny_graphs.cc)
   target_link_libraries(egp_make_fuzz_seeds PRIVATE egp_options egp_format)
+  # Coverage feedback must come from the loader and the session, not only from the harness:
+  # without it the fuzzer mutates blind (32 edges). The hooks cost the other tests little.
+  target_compile_options(egp_runtime PRIVATE -fsanitize=fuzzer-no-link)
   add_executable(egp_model_load_fuzz fuzz/model_load_fuzz.cc)
   target_compile_options(egp_model_load_fuzz PRIVATE -fsanitize=fuzzer)
   target_link_options(egp_model_load_fuzz PRIVATE -fsanitize=fuzzer)
@@ -55,7 +119,6 @@ endif()
 # fallback, and on a Cortex-A53 (ARMv8.0: no fp16 arithmetic, no dot-product), where run-time
 # detection must keep every instruction legal. qemu reads QEMU_CPU from the environment.
 if(CMAKE_CROSSCOMPILING AND NOT EGP_BUILD_CONVERTER)
-  set(EGP_HOST_EGOPOSE "" CACHE FILEPATH "egopose built for the build machine; converts the parity exports")
   set(EGP_EMULATED_PARITY "egopose_op13_256;egopose_op9_256" CACHE STRING
       "Exports the emulated network parity runs with NEON kernels (the first also scalar and on cortex-a53)")
   set(EGP_A53_ENV "QEMU_CPU=cortex-a53")
@@ -105,4 +168,14 @@ ls '${EGP_CONVERTED_DIR}' | grep -c egp")
   # The kernels' ISA choice and every twin against its reference on the A53.
   add_test(NAME cortex_a53/kernels COMMAND egp_kernel_tests "--test-case=isa:*,*every ISA*")
   set_tests_properties(cortex_a53/kernels PROPERTIES ENVIRONMENT "${EGP_A53_ENV}" LABELS cortex_a53)
+endif()
+
+# The shipped trained model (models/egopose_syndrill.egp) detects the drill through the CLI on
+# freshly rendered synthetic frames. Host builds only: it drives the host's Python renderer.
+if(EGP_PYTHON_TESTS AND NOT CMAKE_CROSSCOMPILING)
+  add_test(NAME syndrill_shipped_model
+           COMMAND ${EGP_PYTHON} tests/syndrill/check_shipped_model.py --egopose $<TARGET_FILE:egopose>
+                   --egp ${PROJECT_SOURCE_DIR}/models/egopose_syndrill.egp
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  # The script's exit code decides (non-zero on any failure or a missing model).
 endif()

@@ -10,6 +10,7 @@
 
 #include "runtime/format/egp_generated.h"
 #include "runtime/format/file_header.h"
+#include "runtime/model.h"
 
 namespace egp::convert {
 namespace {
@@ -70,7 +71,8 @@ class Writer {
     encode_file_header(header, file->data());
     std::memcpy(file->data() + header.graph_offset, fbb_.GetBufferPointer(), fbb_.GetSize());
     for (const BufferSlot& b : buffers_) {
-      std::memcpy(file->data() + header.weights_offset + b.offset, b.bytes.data(), b.bytes.size());
+      // An empty buffer's data() may be null, which memcpy must not see even for 0 bytes.
+      if (!b.bytes.empty()) std::memcpy(file->data() + header.weights_offset + b.offset, b.bytes.data(), b.bytes.size());
     }
     flatbuffers::Verifier verifier(file->data() + header.graph_offset, header.graph_size);
     if (!fb::VerifyModelBuffer(verifier)) return internal_error("the emitted flatbuffer does not verify");
@@ -278,7 +280,15 @@ class Writer {
 Status build_egp_file(const Graph& graph, const std::string& producer, std::vector<uint8_t>* file, EmitStats* stats) {
   if (!graph.nhwc) return internal_error("build_egp_file needs the NHWC graph (run convert_to_nhwc)");
   *stats = EmitStats();
-  return Writer(graph, stats).build(producer, file);
+  EGP_RETURN_IF_ERROR(Writer(graph, stats).build(producer, file));
+  // One gate: the converter never emits what the runtime's loader would reject.
+  std::unique_ptr<Model> loaded;
+  const Status load = Model::load_buffer(file->data(), file->size(), &loaded);
+  if (!load.ok()) {
+    file->clear();
+    return Status(load.code(), "the converted graph fails the runtime's load checks, nothing written: " + load.message());
+  }
+  return Status::ok_status();
 }
 
 Status write_file_atomically(const std::string& path, const std::vector<uint8_t>& bytes) {

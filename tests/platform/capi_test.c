@@ -55,7 +55,7 @@ static void test_without_engine(const char* dir) {
   CHECK(strcmp(egopose_status_string(12345), "unknown status") == 0);
   egopose_options_init(&options);
   CHECK(options.struct_size == sizeof options);
-  CHECK(options.threads == 1);
+  CHECK(options.threads == 0); /* one thread per available core */
   CHECK(options.score_threshold == 0.5f);
   CHECK(options.nms_iou == 0.5f);
   CHECK(options.decode_mode == EGOPOSE_DECODE_CONSISTENT);
@@ -83,7 +83,7 @@ static void test_without_engine(const char* dir) {
 
   /* Options: a bad value, a struct_size from nowhere. */
   snprintf(path, sizeof path, "%s/pose_test_graph.egp", dir);
-  options.threads = 0;
+  options.threads = 65;
   CHECK(egopose_engine_create_from_file(path, &options, &engine) == EGOPOSE_STATUS_INVALID_ARGUMENT);
   CHECK(contains(egopose_thread_last_error(), "threads"));
   egopose_options_init(&options);
@@ -251,11 +251,12 @@ int main(int argc, char** argv) {
   test_engine(model, frame, 367); /* the focal-matched crop: S * 688.3 / (480 * S / 256) */
   if (argc > 2) {
     FILE* f = fopen(argv[2], "rb");
+    CHECK(f != NULL); /* the real_model ctest fixture converts it: missing is a failure */
     if (f) {
       fclose(f);
       test_engine(argv[2], frame, 367);
     } else {
-      printf("%s not found (tools/make_default_model.sh makes it): real-model estimate skipped\n", argv[2]);
+      fprintf(stderr, "%s is missing: the ctest fixture real_model converts it\n", argv[2]);
     }
   }
   printf("capi_test: %d checks, %d failed\n", g_checks, g_failures);
