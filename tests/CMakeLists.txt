@@ -8,6 +8,14 @@ target_link_libraries(egp_test_support PUBLIC egp_options egp_format egp_platfor
 # message naming the exporter when it is missing.
 set(EGP_TEST_ENV "EGP_MODELS_DIR=${EGP_MODELS_DIR}")
 
+# Where nothing can run the test binaries (EGP_TESTS_BUILD_ONLY: Windows on ARM64) they are built
+# and linked, but no doctest case is discovered (that would run them).
+function(egp_discover_tests name)
+  if(NOT EGP_TESTS_BUILD_ONLY)
+    doctest_discover_tests(${name} ${ARGN})
+  endif()
+endfunction()
+
 # The real (seeded) network as .egp for the engine, async-engine and C API tests: the fixture
 # real_model converts the opset-9 export, with this build's converter or, in a cross build, with
 # the build machine's egopose (EGP_HOST_EGOPOSE). Without either the fixture fails, and so do
@@ -37,7 +45,7 @@ function(egp_add_test_binary name)
     target_compile_definitions(${name} PRIVATE EGP_REAL_MODEL="${EGP_REAL_MODEL}")
     set(fixture FIXTURES_REQUIRED real_model)
   endif()
-  doctest_discover_tests(${name} PROPERTIES ENVIRONMENT "${EGP_TEST_ENV}" ${fixture})
+  egp_discover_tests(${name} PROPERTIES ENVIRONMENT "${EGP_TEST_ENV}" ${fixture})
 endfunction()
 
 # egp_add_cli_test(NAME n EXIT code MATCH regex [SECONDS s] [ENVIRONMENT k=v...] [FIXTURES f...]
@@ -122,6 +130,11 @@ if(CMAKE_CROSSCOMPILING AND NOT EGP_BUILD_CONVERTER)
   set(EGP_EMULATED_PARITY "egopose_op13_256;egopose_op9_256" CACHE STRING
       "Exports the emulated network parity runs with NEON kernels (the first also scalar and on cortex-a53)")
   set(EGP_A53_ENV "QEMU_CPU=cortex-a53")
+  # The kernels the parity runs with: NEON on ARM64; on x64 (Windows under wine) the best the CPU has.
+  set(EGP_PARITY_ISA_ENV "EGP_FORCE_ISA=neon")
+  if(NOT CMAKE_SYSTEM_PROCESSOR MATCHES "^(aarch64|arm64)$")
+    set(EGP_PARITY_ISA_ENV "EGP_FORCE_ISA=")
+  endif()
   if(EGP_HOST_EGOPOSE)
     add_executable(egp_network_parity_tests runtime/network_parity_test.cc)
     target_link_libraries(egp_network_parity_tests PRIVATE egp_test_support egp_runtime)
@@ -139,21 +152,42 @@ ls '${EGP_CONVERTED_DIR}' | grep -c egp")
     foreach(variant IN LISTS EGP_EMULATED_PARITY)
       add_test(NAME network_parity/${variant} COMMAND egp_network_parity_tests --subcase=${variant})
       set_tests_properties(network_parity/${variant} PROPERTIES FIXTURES_REQUIRED converted_models
-                           ENVIRONMENT "${parity_env};EGP_FORCE_ISA=neon")
+                           ENVIRONMENT "${parity_env};${EGP_PARITY_ISA_ENV}")
     endforeach()
     add_test(NAME network_parity_scalar/${first} COMMAND egp_network_parity_tests --subcase=${first})
     set_tests_properties(network_parity_scalar/${first} PROPERTIES FIXTURES_REQUIRED converted_models
                          ENVIRONMENT "${parity_env};EGP_FORCE_ISA=scalar")
-    add_test(NAME cortex_a53/network_parity/${first} COMMAND egp_network_parity_tests --subcase=${first})
-    set_tests_properties(cortex_a53/network_parity/${first} PROPERTIES FIXTURES_REQUIRED converted_models
-                         ENVIRONMENT "${parity_env};${EGP_A53_ENV}" LABELS cortex_a53)
+    if(CMAKE_SYSTEM_NAME STREQUAL "Linux")  # qemu-aarch64; the Windows flavour runs x64 under wine
+      add_test(NAME cortex_a53/network_parity/${first} COMMAND egp_network_parity_tests --subcase=${first})
+      set_tests_properties(cortex_a53/network_parity/${first} PROPERTIES FIXTURES_REQUIRED converted_models
+                           ENVIRONMENT "${parity_env};${EGP_A53_ENV}" LABELS cortex_a53)
+      # One export of the corpus of equivalent exports, whose translation head takes the general
+      # data-movement path (an egp Copy), with the NEON kernels.
+      set(EGP_EMULATED_EQUIVALENT "equiv_level_join_after_op13_256" CACHE STRING
+          "The equivalent export (tools/export_equivalents.py) the emulated parity runs")
+      set(equivalent_dir ${CMAKE_BINARY_DIR}/converted_equivalents)
+      add_test(NAME convert_equivalent_models
+               COMMAND bash -c "set -e; rm -rf '${equivalent_dir}'; mkdir -p '${equivalent_dir}'; \
+'${EGP_HOST_EGOPOSE}' convert '${EGP_EQUIVALENT_MODELS_DIR}/${EGP_EMULATED_EQUIVALENT}.onnx' \
+  -o '${equivalent_dir}/${EGP_EMULATED_EQUIVALENT}.egp' >/dev/null")
+      set_tests_properties(convert_equivalent_models PROPERTIES FIXTURES_SETUP converted_equivalents)
+      add_test(NAME equivalent_exports_parity/${EGP_EMULATED_EQUIVALENT} COMMAND egp_network_parity_tests)
+      set_tests_properties(equivalent_exports_parity/${EGP_EMULATED_EQUIVALENT} PROPERTIES
+                           FIXTURES_REQUIRED converted_equivalents
+                           ENVIRONMENT "EGP_MODELS_DIR=${EGP_EQUIVALENT_MODELS_DIR};EGP_CONVERTED_DIR=${equivalent_dir};EGP_EXPECTED_VARIANTS=1;EGP_FORCE_ISA=neon")
+    endif()
   else()
     message(WARNING "egopose: EGP_HOST_EGOPOSE is not set, so the ARM64 build runs no network parity "
                     "(tools/build.sh arm64 sets it to the release build's egopose)")
   endif()
   # The kernels' ISA choice and every twin against its reference on the A53.
-  add_test(NAME cortex_a53/kernels COMMAND egp_kernel_tests "--test-case=isa:*,*every ISA*")
-  set_tests_properties(cortex_a53/kernels PROPERTIES ENVIRONMENT "${EGP_A53_ENV}" LABELS cortex_a53)
+  if(CMAKE_SYSTEM_NAME STREQUAL "Linux")
+    add_test(NAME cortex_a53/kernels COMMAND egp_kernel_tests "--test-case=isa:*,*every ISA*")
+    set_tests_properties(cortex_a53/kernels PROPERTIES ENVIRONMENT "${EGP_A53_ENV}" LABELS cortex_a53)
+  endif()
+endif()
+if(WIN32)
+  add_subdirectory(windows)
 endif()
 
 # The shipped trained model (models/egopose_syndrill.egp) detects the drill through the CLI on
