@@ -49,13 +49,20 @@ fi
 # Zig 0.11 builds libunwind with -D_LIBUNWIND_DISABLE_VISIBILITY_ANNOTATIONS, but the LLVM 16
 # libunwind it bundles tests _LIBUNWIND_HIDE_SYMBOLS (in C and in assembly), so every DLL that
 # links C++ exceptions would export unw_* and _Unwind_* (fixed in later Zig, ziglang/zig#23543).
-# Make the old name mean the new one, before the first test of it in each file.
-for header in config.h assembly.h; do
-  file=$(dirname "$zig")/lib/libunwind/src/$header
+# Make the old name mean the new one, right after each file's include guard.
+for header in config.h:LIBUNWIND_CONFIG_H assembly.h:UNWIND_ASSEMBLY_H; do
+  file=$(dirname "$zig")/lib/libunwind/src/${header%%:*}
+  guard=${header#*:}
   if ! grep -q 'egopose: zig 0.11' "$file"; then
-    sed -i '0,/^#if defined(_LIBUNWIND_HIDE_SYMBOLS)/s//\/\/ egopose: zig 0.11 passes the older macro name\n#if defined(_LIBUNWIND_DISABLE_VISIBILITY_ANNOTATIONS) \&\& !defined(_LIBUNWIND_HIDE_SYMBOLS)\n#define _LIBUNWIND_HIDE_SYMBOLS\n#endif\n#if defined(_LIBUNWIND_HIDE_SYMBOLS)/' "$file"
+    sed -i "0,/^#define $guard\$/s//#define $guard\n\/\/ egopose: zig 0.11 passes the older macro name\n#if defined(_LIBUNWIND_DISABLE_VISIBILITY_ANNOTATIONS) \&\& !defined(_LIBUNWIND_HIDE_SYMBOLS)\n#define _LIBUNWIND_HIDE_SYMBOLS\n#endif/" "$file"
     grep -q 'egopose: zig 0.11' "$file" || { echo "setup_windows: could not patch $file" >&2; exit 1; }
   fi
+done
+# Zig's cache keys the assembly files by their own content, not by the header they include:
+# mark them too, so a libunwind built before the patch is rebuilt.
+for asm in UnwindRegistersSave.S UnwindRegistersRestore.S; do
+  file=$(dirname "$zig")/lib/libunwind/src/$asm
+  grep -q 'egopose: hidden exports' "$file" || echo "// egopose: hidden exports (assembly.h maps the old visibility macro)" >>"$file"
 done
 
 flavours=("$@")

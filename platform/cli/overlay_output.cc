@@ -12,9 +12,6 @@
 
 namespace egp::cli {
 
-// A compressed frame larger than this is not a camera frame.
-constexpr size_t kMaxImageFileBytes = 256u << 20;
-
 bool is_image_file_name(const std::string& path) {
   std::string lower = path;
   std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return std::tolower(c); });
@@ -26,6 +23,9 @@ bool is_image_file_name(const std::string& path) {
 }
 
 #ifdef EGP_HAVE_OVERLAY
+
+// A compressed frame larger than this is not a camera frame.
+constexpr size_t kMaxImageFileBytes = 256u << 20;
 
 bool have_pictures() { return true; }
 

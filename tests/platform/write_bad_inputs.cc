@@ -2,7 +2,9 @@
 // .npy files that are all NaN / +Inf / -Inf or whose shape product overflows int64, camera files
 // with absurd intrinsics, and a model whose only output has no name.
 //   egp_write_bad_inputs DIR
+#if !defined(_WIN32)
 #include <sys/stat.h>
+#endif
 
 #include <cstdint>
 #include <cstdio>
@@ -45,7 +47,12 @@ int main(int argc, char** argv) {
   const float inf = std::numeric_limits<float>::infinity();
   const std::vector<float> n(48, std::numeric_limits<float>::quiet_NaN()), p(48, inf), m(48, -inf);
   const std::vector<uint8_t> model = egp::test::unnamed_output_graph(8, 3);
-  const bool ok = !ec && ::mkfifo((dir + "/model.fifo").c_str(), 0600) == 0 &&
+#if defined(_WIN32)
+  const bool fifo_ok = true;  // Windows has no FIFOs: the FIFO CLI test is POSIX-only
+#else
+  const bool fifo_ok = ::mkfifo((dir + "/model.fifo").c_str(), 0600) == 0;
+#endif
+  const bool ok = !ec && fifo_ok &&
                   write_npy(dir + "/all_nan.npy", "(1, 3, 4, 4)", n) && write_npy(dir + "/all_inf.npy", "(1, 3, 4, 4)", p) &&
                   write_npy(dir + "/all_neg_inf.npy", "(1, 3, 4, 4)", m) &&
                   write_npy(dir + "/shape_overflow.npy", "(4294967296, 4294967296, 4)", {}) &&

@@ -2,8 +2,12 @@
 // refused by name without blocking or reading; a file is never read past its allowed size.
 #include <doctest/doctest.h>
 
+#if defined(_WIN32)
+#include <windows.h>
+#else
 #include <sys/stat.h>
 #include <unistd.h>
+#endif
 
 #include <chrono>
 #include <filesystem>
@@ -16,12 +20,21 @@ namespace {
 
 namespace fs = std::filesystem;
 
+int process_id() {
+#if defined(_WIN32)
+  return static_cast<int>(GetCurrentProcessId());
+#else
+  return ::getpid();
+#endif
+}
+
 fs::path scratch() {
-  const fs::path dir = fs::temp_directory_path() / ("egp_read_file_" + std::to_string(::getpid()));
+  const fs::path dir = fs::temp_directory_path() / ("egp_read_file_" + std::to_string(process_id()));
   fs::create_directories(dir);
   return dir;
 }
 
+#if !defined(_WIN32)  // FIFOs and /dev are POSIX
 TEST_CASE("read_regular_file: directories, FIFOs and devices are refused by name, at once") {
   const fs::path dir = scratch();
   const fs::path fifo = dir / "no_writer.fifo";
@@ -42,6 +55,8 @@ TEST_CASE("read_regular_file: directories, FIFOs and devices are refused by name
   CHECK(s.message().find("cannot open test file") != std::string::npos);
   fs::remove_all(dir);
 }
+
+#endif
 
 TEST_CASE("read_regular_file: at most max_bytes, and a longer file is an error naming both sizes") {
   const fs::path dir = scratch();
