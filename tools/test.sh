@@ -30,6 +30,13 @@ if ! /usr/bin/python3 tools/export_test_models.py --out-dir build/models; then
   failed=$((failed + 1))
   finish
 fi
+# The corpus of equivalent exports (same weights, heads written differently) for the converter's
+# general data-movement path; cached like the test models.
+if ! /usr/bin/python3 tools/export_equivalents.py --out-dir build/models_equivalent; then
+  echo "test: exporting the equivalent exports failed (tools/export_equivalents.py)"
+  failed=$((failed + 1))
+  finish
+fi
 
 run_flavour() {  # FLAVOUR [extra ctest arguments]
   local flavour=$1
