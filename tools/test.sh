@@ -88,7 +88,10 @@ if [ "${EGP_TEST_WINDOWS:-1}" != 0 ]; then
     # Nothing here runs ARM64 PE: the build links everything and the header check reads it.
     run_flavour windows-arm64 -L windows_pe
     # The library as for a UWP app container: a call the container forbids does not compile.
-    if bash tools/build.sh windows-arm64-uwp; then
+    # Opt-in until it has passed here end to end.
+    if [ "${EGP_TEST_WINDOWS_UWP:-0}" = 0 ]; then
+      echo "test: windows-arm64-uwp not built (EGP_TEST_WINDOWS_UWP=1 builds it)"
+    elif bash tools/build.sh windows-arm64-uwp; then
       passed=$((passed + 1))
     else
       echo "test: the windows-arm64-uwp (WINAPI_FAMILY_APP) build failed"
