@@ -18,27 +18,7 @@ packages=(
   clang lld libclang-rt-14-dev                            # sanitizer builds and the fuzzer
 )
 
-missing=()
-for p in "${packages[@]}"; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
-done
-
-if ((${#missing[@]})); then
-  if [ "$(id -u)" != 0 ]; then
-    echo "setup: missing packages: ${missing[*]}" >&2
-    echo "setup: run this script as root (or: sudo apt-get install ${missing[*]})" >&2
-    exit 1
-  fi
-  echo "setup: installing ${#missing[@]} Debian packages: ${missing[*]}"
-  export DEBIAN_FRONTEND=noninteractive
-  apt-get update -q >/dev/null
-  # One transaction: it either installs everything or fails loudly, never half.
-  if ! apt-get install -y -q --no-install-recommends "${missing[@]}" >/tmp/egopose-apt.log 2>&1; then
-    tail -20 /tmp/egopose-apt.log >&2
-    echo "setup: apt-get install failed (full log: /tmp/egopose-apt.log)" >&2
-    exit 1
-  fi
-fi
+bash tools/apt_install_missing.sh setup "${packages[@]}"
 
 # The reference side needs Debian's interpreter, not whatever python3 is first on PATH.
 if ! /usr/bin/python3 -c "import torch, onnx, numpy, cv2" 2>/dev/null; then
