@@ -12,8 +12,17 @@ set -uo pipefail
 cd "$(dirname "$0")/.."
 start=$SECONDS
 passed=0 failed=0 cases=0
+failures=()  # "flavour: entry" for every failed ctest entry, repeated beside the closing line
+
+fail_step() {  # DESCRIPTION: one failure that is not a ctest entry
+  echo "test: $1"
+  failed=$((failed + 1))
+  failures+=("$1")
+}
 
 finish() {
+  local f
+  for f in "${failures[@]}"; do echo "test: FAILED $f"; done
   echo "test: total time $((SECONDS - start)) s; doctest cases run: $cases"
   echo "$passed passed, $failed failed"
   [ "$failed" -eq 0 ]
@@ -21,20 +30,17 @@ finish() {
 }
 
 if ! bash tools/setup.sh; then
-  echo "test: set-up failed (tools/setup.sh)"
-  failed=$((failed + 1))
+  fail_step "set-up failed (tools/setup.sh)"
   finish
 fi
 if ! /usr/bin/python3 tools/export_test_models.py --out-dir build/models; then
-  echo "test: exporting the test models failed (tools/export_test_models.py)"
-  failed=$((failed + 1))
+  fail_step "exporting the test models failed (tools/export_test_models.py)"
   finish
 fi
 # The corpus of equivalent exports (same weights, heads written differently) for the converter's
 # general data-movement path; cached like the test models.
 if ! /usr/bin/python3 tools/export_equivalents.py --out-dir build/models_equivalent; then
-  echo "test: exporting the equivalent exports failed (tools/export_equivalents.py)"
-  failed=$((failed + 1))
+  fail_step "exporting the equivalent exports failed (tools/export_equivalents.py)"
   finish
 fi
 
@@ -42,8 +48,7 @@ run_flavour() {  # FLAVOUR [extra ctest arguments]
   local flavour=$1
   shift
   if ! bash tools/build.sh "$flavour"; then
-    echo "test: the $flavour build failed"
-    failed=$((failed + 1))
+    fail_step "the $flavour build failed"
     return
   fi
   local log="build/$flavour/ctest.log" junit="build/$flavour/ctest-junit.xml"
@@ -54,8 +59,7 @@ run_flavour() {  # FLAVOUR [extra ctest arguments]
   local line total bad ran
   line=$(grep -E "tests passed, [0-9]+ tests failed out of [0-9]+" "$log" | tail -1)
   if [ -z "$line" ]; then
-    echo "test: no ctest summary for $flavour"
-    failed=$((failed + 1))
+    fail_step "no ctest summary for $flavour"
     return
   fi
   bad=$(sed -E 's/.* ([0-9]+) tests failed out of ([0-9]+).*/\1/' <<<"$line")
@@ -64,6 +68,11 @@ run_flavour() {  # FLAVOUR [extra ctest arguments]
   ran=$(grep -oE '\[doctest\] test cases: +[0-9]+' "$junit" 2>/dev/null | awk '{s += $NF} END {print s + 0}')
   passed=$((passed + total - bad))
   failed=$((failed + bad))
+  # ctest lists them after "The following tests FAILED:" as "\t 42 - name (Failed)".
+  local name
+  while read -r name; do failures+=("$flavour: $name"); done < <(
+    sed -n '/The following tests FAILED:/,$p' "$log" | grep -E '^[[:space:]]+[0-9]+ - ' |
+      sed -E 's/^[[:space:]]+[0-9]+ - //')
   cases=$((cases + ran))
   echo "test: $flavour: $((total - bad)) passed, $bad failed ctest entries; $ran doctest cases ran ($((SECONDS - start)) s so far)"
 }
@@ -75,8 +84,7 @@ if [ "${EGP_TEST_ARM64:-1}" != 0 ]; then
   if bash tools/setup_arm64.sh; then
     run_flavour arm64
   else
-    echo "test: the arm64 set-up failed"
-    failed=$((failed + 1))
+    fail_step "the arm64 set-up failed"
   fi
   echo "test: arm64 took $((SECONDS - arm64_start)) s"
 fi
@@ -94,8 +102,7 @@ if [ "${EGP_TEST_WINDOWS:-1}" != 0 ]; then
     elif bash tools/build.sh windows-arm64-uwp; then
       passed=$((passed + 1))
     else
-      echo "test: the windows-arm64-uwp (WINAPI_FAMILY_APP) build failed"
-      failed=$((failed + 1))
+      fail_step "the windows-arm64-uwp (WINAPI_FAMILY_APP) build failed"
     fi
     # The x64 suite under wine64: opt-in until it has passed here end to end.
     if [ "${EGP_TEST_WINDOWS_X64:-0}" != 0 ]; then
@@ -108,12 +115,10 @@ if [ "${EGP_TEST_WINDOWS:-1}" != 0 ]; then
     if bash bindings/csharp/run_tests.sh build/release build/release/real_models/egopose_default.egp; then
       passed=$((passed + 1))
     else
-      echo "test: the C# binding test failed"
-      failed=$((failed + 1))
+      fail_step "the C# binding test failed"
     fi
   else
-    echo "test: the Windows set-up failed"
-    failed=$((failed + 1))
+    fail_step "the Windows set-up failed"
   fi
   echo "test: windows took $((SECONDS - windows_start)) s"
 fi
