@@ -66,6 +66,8 @@ def parse_args(argv):
     p.add_argument("--workers", type=int, default=1)
     p.add_argument("--rotation-weight", type=float, default=1.0, help="weight of the rotation loss")
     p.add_argument("--resume", action="store_true")
+    p.add_argument("--restart-schedule", action="store_true",
+                   help="with --resume: a new warm-up and cosine over this run's --budget-minutes (a warm restart)")
     return p.parse_args(argv)
 
 
@@ -87,6 +89,8 @@ def initial_model(size, init_seed):
 
 
 def learning_rate(args, step, elapsed_s):
+    """Warm-up over --warmup steps, then a cosine over the budget; step and elapsed_s count from the
+    schedule's start (the first run, or this one after --restart-schedule)."""
     warm = min(1.0, (step + 1) / max(1, args.warmup))
     progress = min(1.0, elapsed_s / (60.0 * args.budget_minutes))
     return args.lr * warm * (LR_FLOOR + (1 - LR_FLOOR) * 0.5 * (1 + math.cos(math.pi * progress)))
@@ -134,11 +138,14 @@ def main(argv=None):
     last_save = time.monotonic()
     started = time.monotonic() - state["elapsed_s"]
     window = time.monotonic()
+    # Where the learning-rate schedule starts: the first run, or this run after --restart-schedule
+    # (whose budget then counts this run's time only).
+    schedule_step, schedule_s = (state["step"], state["elapsed_s"]) if args.restart_schedule else (0, 0.0)
     for batch in loader:
         if state["step"] % THREAD_CHECK_STEPS == 0 or state["step"] == state["runs"][-1]["from_step"]:
             torch.set_num_threads(pick_threads(args.threads))
         elapsed = time.monotonic() - started
-        lr = learning_rate(args, state["step"], elapsed)
+        lr = learning_rate(args, state["step"] - schedule_step, elapsed - schedule_s)
         for group in optimizer.param_groups:
             group["lr"] = lr
         parts = losses.pose_losses(model(batch["image"]), batch, points)
@@ -161,7 +168,7 @@ def main(argv=None):
             log.write(json.dumps(entry) + "\n")
             log.flush()
             sums, count, window = {}, 0, time.monotonic()
-        done = (state["elapsed_s"] >= 60 * args.budget_minutes or state["step"] >= args.max_steps
+        done = (state["elapsed_s"] - schedule_s >= 60 * args.budget_minutes or state["step"] >= args.max_steps
                 or stop["signal"] or (args.out_dir / "STOP").exists())
         if done or time.monotonic() - last_save >= 60 * args.checkpoint_minutes:
             save(checkpoint_path, model, optimizer, state)
