@@ -38,3 +38,8 @@ add_library(egp_runtime STATIC
   ops/copy_op.cc)
 target_link_libraries(egp_runtime PUBLIC egp_options egp_format egp_status egp_kernels egp::xnnpack egp::pthreadpool
                       PRIVATE Threads::Threads)
+if(EGP_WINDOWS_APP)
+  # VirtualAllocFromApp (page_memory.cc) is in the memory API set an app links through
+  # WindowsApp.lib, not in mingw-w64's kernel32 import library.
+  target_link_libraries(egp_runtime PRIVATE api-ms-win-core-memory-l1-1-3)
+endif()

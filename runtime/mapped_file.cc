@@ -122,11 +122,19 @@ Status MappedFile::open(const std::string& path, std::unique_ptr<MappedFile>* ou
   const std::wstring wide = widened(path);
   if (wide.empty() && !path.empty()) return invalid_argument("'" + path + "' is not valid UTF-8");
   HANDLE file = CreateFile2(wide.c_str(), GENERIC_READ, FILE_SHARE_READ, OPEN_EXISTING, nullptr);
-  if (file == INVALID_HANDLE_VALUE) return io_error("cannot open '" + path + "': " + win32_error_text(GetLastError()));
+  if (file == INVALID_HANDLE_VALUE) {
+    const DWORD error = GetLastError();
+    // CreateFile2 says only "access denied" for a directory: name it as the other platforms do.
+    WIN32_FILE_ATTRIBUTE_DATA attributes;
+    if (GetFileAttributesExW(wide.c_str(), GetFileExInfoStandard, &attributes) &&
+        (attributes.dwFileAttributes & FILE_ATTRIBUTE_DIRECTORY))
+      return io_error("model file '" + path + "' is a directory (a regular file is needed)");
+    return io_error("cannot open model file '" + path + "': " + win32_error_text(error));
+  }
   FILE_STANDARD_INFO info{};
   if (!GetFileInformationByHandleEx(file, FileStandardInfo, &info, sizeof(info)) || info.Directory) {
     CloseHandle(file);
-    return io_error("'" + path + "' is not a regular file");
+    return io_error("model file '" + path + "' is not a regular file (a regular file is needed)");
   }
   const uint64_t size64 = static_cast<uint64_t>(info.EndOfFile.QuadPart);
   if (size64 == 0) {

@@ -87,8 +87,11 @@ Status read_regular_file(const std::string& path, size_t max_bytes, const char* 
 Status open_regular_file(const std::string& path, const char* what, int* fd_out, uint64_t* size_out) {
   *fd_out = -1;
   struct _stat64 st;
-  if (_stat64(path.c_str(), &st) != 0) return io_error("cannot open " + named(what, path));
-  if ((st.st_mode & _S_IFMT) != _S_IFREG) return io_error(named(what, path) + " is not a regular file (a regular file is needed)");
+  if (_stat64(path.c_str(), &st) != 0) return io_error("cannot open " + named(what, path) + ": " + std::strerror(errno));
+  if ((st.st_mode & _S_IFMT) != _S_IFREG) {
+    const char* kind = (st.st_mode & _S_IFMT) == _S_IFDIR ? "a directory" : "not a regular file";
+    return io_error(named(what, path) + " is " + kind + " (a regular file is needed)");
+  }
   *size_out = static_cast<uint64_t>(st.st_size);
   return Status();
 }
@@ -99,7 +102,7 @@ Status read_regular_file(const std::string& path, size_t max_bytes, const char* 
   EGP_RETURN_IF_ERROR(open_regular_file(path, what, &fd, &size));
   if (size > max_bytes) return too_long(what, path, size, max_bytes);
   std::FILE* f = std::fopen(path.c_str(), "rb");
-  if (!f) return io_error("cannot open " + named(what, path));
+  if (!f) return io_error("cannot open " + named(what, path) + ": " + std::strerror(errno));
   out->resize(read_budget(size, max_bytes));
   const size_t got = std::fread(out->data(), 1, out->size(), f);
   const bool failed = std::ferror(f) != 0;

@@ -8,6 +8,24 @@ target_link_libraries(egp_test_support PUBLIC egp_options egp_format egp_platfor
 # message naming the exporter when it is missing.
 set(EGP_TEST_ENV "EGP_MODELS_DIR=${EGP_MODELS_DIR}")
 
+# Tests left out of this build because they cannot mean anything here (no FIFOs on Windows, a
+# Linux program started from a Windows one under wine, ...): each is written with its reason to
+# tests_not_run.txt in the build folder, which tools/test.sh prints, so nothing is dropped silently.
+# (Not where no test runs at all: EGP_TESTS_BUILD_ONLY, below.)
+set(EGP_TESTS_NOT_RUN ${CMAKE_BINARY_DIR}/tests_not_run.txt)
+file(WRITE ${EGP_TESTS_NOT_RUN} "")
+function(egp_test_not_run what why)
+  if(NOT EGP_TESTS_BUILD_ONLY)
+    file(APPEND ${EGP_TESTS_NOT_RUN} "${what}: ${why}\n")
+  endif()
+endfunction()
+# The Windows x64 build's tests run under wine (its CMAKE_CROSSCOMPILING_EMULATOR).
+if(WIN32 AND CMAKE_CROSSCOMPILING_EMULATOR)
+  set(EGP_UNDER_WINE ON)
+else()
+  set(EGP_UNDER_WINE OFF)
+endif()
+
 # Where nothing can run the test binaries (EGP_TESTS_BUILD_ONLY: Windows on ARM64) they are built
 # and linked, but no doctest case is discovered (that would run them).
 function(egp_discover_tests name)
@@ -34,9 +52,12 @@ endif()
 file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/real_models)
 set_tests_properties(real_model PROPERTIES FIXTURES_SETUP real_model)
 
-# egp_add_test_binary(NAME [NEEDS_REAL_MODEL] SOURCES...): one doctest binary, a ctest entry per case.
+# egp_add_test_binary(NAME [NEEDS_REAL_MODEL] [NOT_UNDER_WINE regex BECAUSE reason] SOURCES...):
+# one doctest binary, a ctest entry per case. Under wine the entries whose case name matches the
+# regex are DISABLED (ctest lists them as not run, and counts them neither way) once discovered,
+# and named in tests_not_run.txt with the reason.
 function(egp_add_test_binary name)
-  cmake_parse_arguments(arg "NEEDS_REAL_MODEL" "" "" ${ARGN})
+  cmake_parse_arguments(arg "NEEDS_REAL_MODEL" "NOT_UNDER_WINE;BECAUSE" "" ${ARGN})
   add_executable(${name} ${arg_UNPARSED_ARGUMENTS})
   target_link_libraries(${name} PRIVATE egp_test_support)
   set(fixture "")
@@ -46,6 +67,14 @@ function(egp_add_test_binary name)
     set(fixture FIXTURES_REQUIRED real_model)
   endif()
   egp_discover_tests(${name} PROPERTIES ENVIRONMENT "${EGP_TEST_ENV}" ${fixture})
+  if(arg_NOT_UNDER_WINE AND EGP_UNDER_WINE)
+    # Included by ctest after the discovered list (doctest's include file came first).
+    set(script ${CMAKE_CURRENT_BINARY_DIR}/${name}_not_under_wine.cmake)
+    file(WRITE ${script} "foreach(t IN LISTS ${name}_TESTS)\n  if(t MATCHES \"${arg_NOT_UNDER_WINE}\")\n"
+                         "    set_tests_properties(\"\${t}\" PROPERTIES DISABLED TRUE)\n  endif()\nendforeach()\n")
+    set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${script})
+    egp_test_not_run("${name}: the cases matching '${arg_NOT_UNDER_WINE}'" "${arg_BECAUSE}")
+  endif()
 endfunction()
 
 # egp_add_cli_test(NAME n EXIT code MATCH regex [SECONDS s] [ENVIRONMENT k=v...] [FIXTURES f...]
@@ -60,6 +89,11 @@ function(egp_add_cli_test)
   endif()
   if(NOT arg_SECONDS)
     set(arg_SECONDS 10)
+  endif()
+  # Under wine a start alone can take seconds (the wineserver starting, beside the other ctest
+  # job): the bound is there to catch hangs, so it is four times as long there.
+  if(EGP_UNDER_WINE)
+    math(EXPR arg_SECONDS "${arg_SECONDS} * 4")
   endif()
   add_test(NAME ${arg_NAME}
            COMMAND ${CMAKE_COMMAND} -DEXPECT_EXIT=${arg_EXIT} "-DEXPECT_MATCH=${arg_MATCH}" -DEXPECT_SECONDS=${arg_SECONDS}
@@ -127,7 +161,16 @@ endif()
 # fallback, and on a Cortex-A53 (ARMv8.0: no fp16 arithmetic, no dot-product), where run-time
 # detection must keep every instruction legal. qemu reads QEMU_CPU from the environment.
 if(CMAKE_CROSSCOMPILING AND NOT EGP_BUILD_CONVERTER)
-  set(EGP_EMULATED_PARITY "egopose_op13_256;egopose_op9_256" CACHE STRING
+  set(parity_exports egopose_op13_256 egopose_op9_256)
+  if(EGP_UNDER_WINE)
+    # wine runs x64 code at native speed (about a second per export): every export, as on Linux.
+    file(GLOB found RELATIVE ${EGP_MODELS_DIR} ${EGP_MODELS_DIR}/egopose_op*.onnx)
+    list(TRANSFORM found REPLACE "\\.onnx$" "")
+    list(REMOVE_ITEM found egopose_op13_256)
+    list(APPEND parity_exports ${found})
+    list(REMOVE_DUPLICATES parity_exports)
+  endif()
+  set(EGP_EMULATED_PARITY "${parity_exports}" CACHE STRING
       "Exports the emulated network parity runs with NEON kernels (the first also scalar and on cortex-a53)")
   set(EGP_A53_ENV "QEMU_CPU=cortex-a53")
   # The kernels the parity runs with: NEON on ARM64; on x64 (Windows under wine) the best the CPU has.

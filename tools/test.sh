@@ -4,10 +4,12 @@
 # UndefinedBehaviorSanitizer, and the ARM64 cross build under qemu-aarch64 (after Release, whose
 # egopose converts the models it runs; EGP_TEST_ARM64=0 leaves it out), then the Windows builds
 # (ARM64: built and header-checked; the library compiled for a UWP app container; x64: the suite
-# under wine64 with EGP_TEST_WINDOWS_X64=1) and the C# binding under mono (EGP_TEST_WINDOWS=0
-# leaves those out) — and print one closing line "N passed, N failed" counting ctest entries (a
-# set-up, export or build failure counts as one failure, so the line is there whatever broke).
-# Beside each flavour's count it reports the doctest cases those entries ran.
+# under wine64) and the C# binding under mono (EGP_TEST_WINDOWS=0 leaves all of those out,
+# EGP_TEST_WINDOWS_X64=0 / EGP_TEST_WINDOWS_UWP=0 only the x64 suite / the UWP compile) — and
+# print one closing line "N passed, N failed" counting ctest entries (a set-up, export or build
+# failure counts as one failure, so the line is there whatever broke). Beside each flavour's
+# count it reports the doctest cases those entries ran, and names the tests its CMake left out
+# there with the reason (tests_not_run.txt: no FIFOs on Windows, ...).
 set -uo pipefail
 cd "$(dirname "$0")/.."
 start=$SECONDS
@@ -74,6 +76,8 @@ run_flavour() {  # FLAVOUR [extra ctest arguments]
     sed -n '/The following tests FAILED:/,$p' "$log" | grep -E '^[[:space:]]+[0-9]+ - ' |
       sed -E 's/^[[:space:]]+[0-9]+ - //')
   cases=$((cases + ran))
+  local not_run
+  while read -r not_run; do echo "test: $flavour: not run: $not_run"; done < <(cat "build/$flavour/tests_not_run.txt" 2>/dev/null)
   echo "test: $flavour: $((total - bad)) passed, $bad failed ctest entries; $ran doctest cases ran ($((SECONDS - start)) s so far)"
 }
 
@@ -91,24 +95,23 @@ fi
 if [ "${EGP_TEST_WINDOWS:-1}" != 0 ]; then
   windows_start=$SECONDS
   windows_flavours=(windows-arm64)
-  [ "${EGP_TEST_WINDOWS_X64:-0}" != 0 ] && windows_flavours+=(windows-x64)
+  [ "${EGP_TEST_WINDOWS_X64:-1}" != 0 ] && windows_flavours+=(windows-x64)
   if bash tools/setup_windows.sh "${windows_flavours[@]}"; then
     # Nothing here runs ARM64 PE: the build links everything and the header check reads it.
     run_flavour windows-arm64 -L windows_pe
     # The library as for a UWP app container: a call the container forbids does not compile.
-    # Opt-in until it has passed here end to end.
-    if [ "${EGP_TEST_WINDOWS_UWP:-0}" = 0 ]; then
-      echo "test: windows-arm64-uwp not built (EGP_TEST_WINDOWS_UWP=1 builds it)"
+    if [ "${EGP_TEST_WINDOWS_UWP:-1}" = 0 ]; then
+      echo "test: windows-arm64-uwp not built (EGP_TEST_WINDOWS_UWP=0)"
     elif bash tools/build.sh windows-arm64-uwp; then
       passed=$((passed + 1))
     else
       fail_step "the windows-arm64-uwp (WINAPI_FAMILY_APP) build failed"
     fi
-    # The x64 suite under wine64: opt-in until it has passed here end to end.
-    if [ "${EGP_TEST_WINDOWS_X64:-0}" != 0 ]; then
+    # The x64 suite under wine64 (the Windows code paths run; ARM64 PE cannot run here).
+    if [ "${EGP_TEST_WINDOWS_X64:-1}" != 0 ]; then
       run_flavour windows-x64
     else
-      echo "test: windows-x64 under wine64 not run (EGP_TEST_WINDOWS_X64=1 runs it)"
+      echo "test: windows-x64 under wine64 not run (EGP_TEST_WINDOWS_X64=0)"
     fi
     # The C# binding under mono against the Release build's libegopose.so and the seeded network
     # the Release ctest converted (its real_model fixture).

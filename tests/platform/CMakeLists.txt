@@ -7,7 +7,13 @@ if(EGP_HAVE_OPENCV)
   target_link_libraries(egp_platform_tests PRIVATE egp_pre_opencv_ref egp_engine)
 else()
   message(STATUS "egopose: pre_test.cc is not built (it compares against the OpenCV twin; no OpenCV here)")
-  egp_add_test_binary(egp_platform_tests NEEDS_REAL_MODEL post_test.cc tracking_test.cc engine_test.cc pose_test_graph.cc)
+  # post_test's NumPy comparisons start Debian's python3 from the test. Under wine a Windows
+  # program can start a Linux one, but wine neither waits for it nor passes on its exit code, so
+  # those cases cannot run there (the decoding is checked under wine against the seeded
+  # network's reference outputs by the engine test).
+  egp_add_test_binary(egp_platform_tests NEEDS_REAL_MODEL NOT_UNDER_WINE "^post: matches NumPy"
+                      BECAUSE "they run Debian's python3, which wine starts without waiting for it or reading its exit code"
+                      post_test.cc tracking_test.cc engine_test.cc pose_test_graph.cc)
   target_link_libraries(egp_platform_tests PRIVATE egp_engine)
 endif()
 # post_test runs the independent NumPy decoder (post_reference.py) with Debian's interpreter.
@@ -128,16 +134,28 @@ egp_add_cli_test(NAME cli_run_input_directory EXIT 1 SECONDS 5 FIXTURES platform
   COMMAND ${EGP_RUN} ${B}/a_directory MATCH "a_directory' is a directory")
 egp_add_cli_test(NAME cli_estimate_frame_directory EXIT 1 SECONDS 5 FIXTURES platform_inputs bad_inputs
   COMMAND ${EGP_EST} --width 896 --frame ${B}/a_directory MATCH "frame file '[^']*a_directory' is a directory")
-egp_add_cli_test(NAME cli_estimate_frame_dev_zero EXIT 1 SECONDS 5 FIXTURES platform_inputs
-  COMMAND ${EGP_EST} --width 896 --frame /dev/zero MATCH "frame file '/dev/zero' is not a regular file")
-egp_add_cli_test(NAME cli_estimate_camera_dev_zero EXIT 1 SECONDS 5 FIXTURES platform_inputs
-  COMMAND ${EGP_EST} --width 896 --camera /dev/zero MATCH "camera file '/dev/zero' is not a regular file")
-egp_add_cli_test(NAME cli_run_model_fifo EXIT 1 SECONDS 5 FIXTURES bad_inputs
-  COMMAND run ${B}/model.fifo --input ${B}/all_nan.npy --output-dir ${CMAKE_CURRENT_BINARY_DIR}/run_out
-  MATCH "model file '[^']*model.fifo' is a FIFO")
-egp_add_cli_test(NAME cli_estimate_model_fifo EXIT 1 SECONDS 5 FIXTURES platform_inputs bad_inputs
-  COMMAND estimate ${B}/model.fifo --frame ${I}/frame_896x504.nv12 --format nv12 --width 896 --height 504
-  MATCH "model file '[^']*model.fifo' is a FIFO")
+# Devices and FIFOs: POSIX only. Windows has no /dev and no FIFOs (write_bad_inputs makes none
+# there), and its device names (NUL) cannot be checked under wine, whose C runtime cannot stat them.
+if(NOT WIN32)
+  egp_add_cli_test(NAME cli_estimate_frame_dev_zero EXIT 1 SECONDS 5 FIXTURES platform_inputs
+    COMMAND ${EGP_EST} --width 896 --frame /dev/zero MATCH "frame file '/dev/zero' is not a regular file")
+  egp_add_cli_test(NAME cli_estimate_camera_dev_zero EXIT 1 SECONDS 5 FIXTURES platform_inputs
+    COMMAND ${EGP_EST} --width 896 --camera /dev/zero MATCH "camera file '/dev/zero' is not a regular file")
+  egp_add_cli_test(NAME cli_run_model_fifo EXIT 1 SECONDS 5 FIXTURES bad_inputs
+    COMMAND run ${B}/model.fifo --input ${B}/all_nan.npy --output-dir ${CMAKE_CURRENT_BINARY_DIR}/run_out
+    MATCH "model file '[^']*model.fifo' is a FIFO")
+  egp_add_cli_test(NAME cli_estimate_model_fifo EXIT 1 SECONDS 5 FIXTURES platform_inputs bad_inputs
+    COMMAND estimate ${B}/model.fifo --frame ${I}/frame_896x504.nv12 --format nv12 --width 896 --height 504
+    MATCH "model file '[^']*model.fifo' is a FIFO")
+else()
+  egp_test_not_run("cli_estimate_frame_dev_zero, cli_estimate_camera_dev_zero, cli_run_model_fifo, cli_estimate_model_fifo"
+                   "Windows has no /dev and no FIFOs")
+endif()
+# The model is mapped, not read (on Windows through CreateFile2, which alone would only say
+# "access denied"): a directory is still named as one.
+egp_add_cli_test(NAME cli_run_model_directory EXIT 1 SECONDS 5 FIXTURES bad_inputs
+  COMMAND run ${B}/a_directory --input ${B}/all_nan.npy --output-dir ${CMAKE_CURRENT_BINARY_DIR}/run_out
+  MATCH "model file '[^']*a_directory' is a directory")
 egp_add_cli_test(NAME cli_run_npy_shape_overflow EXIT 1 SECONDS 5 FIXTURES platform_inputs bad_inputs
   COMMAND ${EGP_RUN} ${B}/shape_overflow.npy MATCH "shape_overflow.npy: shape .* has more elements than fit in 64 bits")
 foreach(kind nan inf neg_inf)

@@ -1,5 +1,6 @@
-// read_regular_file: what every input path goes through. Directories, FIFOs and devices are
-// refused by name without blocking or reading; a file is never read past its allowed size.
+// read_regular_file: what every input path goes through (and the model mapping, which opens its
+// own). Directories, FIFOs and devices are refused by name without blocking or reading; a file is
+// never read past its allowed size.
 #include <doctest/doctest.h>
 
 #if defined(_WIN32)
@@ -13,6 +14,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "runtime/mapped_file.h"
 #include "runtime/read_file.h"
 
 namespace egp {
@@ -34,8 +36,30 @@ fs::path scratch() {
   return dir;
 }
 
-#if !defined(_WIN32)  // FIFOs and /dev are POSIX
-TEST_CASE("read_regular_file: directories, FIFOs and devices are refused by name, at once") {
+TEST_CASE("read_regular_file and the model mapping: a directory and a missing file are refused by name") {
+  const fs::path dir = scratch();
+  std::vector<uint8_t> bytes;
+  Status s = read_regular_file(dir.string(), 100, "test file", &bytes);
+  CHECK(s.code() == StatusCode::kIoError);
+  CHECK(s.message() == "test file '" + dir.string() + "' is a directory (a regular file is needed)");
+  s = read_regular_file((dir / "missing").string(), 100, "test file", &bytes);
+  CHECK(s.code() == StatusCode::kIoError);
+  CHECK(s.message().find("cannot open test file '" + (dir / "missing").string() + "': ") == 0);
+  std::unique_ptr<MappedFile> mapped;
+  s = MappedFile::open(dir.string(), &mapped);
+  CHECK(s.code() == StatusCode::kIoError);
+  CHECK(s.message() == "model file '" + dir.string() + "' is a directory (a regular file is needed)");
+  s = MappedFile::open((dir / "missing").string(), &mapped);
+  CHECK(s.code() == StatusCode::kIoError);
+  CHECK(s.message().find("cannot open model file '" + (dir / "missing").string() + "': ") == 0);
+  CHECK(!mapped);
+  fs::remove_all(dir);
+}
+
+// Windows has neither FIFOs nor /dev; its device names (NUL, CON) are not files either, but wine's
+// C runtime cannot stat them, so there is nothing to check them against here.
+#if !defined(_WIN32)
+TEST_CASE("read_regular_file: FIFOs and devices are refused by name, at once") {
   const fs::path dir = scratch();
   const fs::path fifo = dir / "no_writer.fifo";
   fs::remove(fifo);
@@ -46,16 +70,10 @@ TEST_CASE("read_regular_file: directories, FIFOs and devices are refused by name
   CHECK(std::chrono::steady_clock::now() - t0 < std::chrono::seconds(1));  // no blocking open
   CHECK(s.code() == StatusCode::kIoError);
   CHECK(s.message() == "test file '" + fifo.string() + "' is a FIFO (a regular file is needed)");
-  s = read_regular_file(dir.string(), 100, "test file", &bytes);
-  CHECK(s.message().find("' is a directory") != std::string::npos);
   s = read_regular_file("/dev/zero", 100, "test file", &bytes);
   CHECK(s.message() == "test file '/dev/zero' is not a regular file (a regular file is needed)");
-  s = read_regular_file((dir / "missing").string(), 100, "test file", &bytes);
-  CHECK(s.code() == StatusCode::kIoError);
-  CHECK(s.message().find("cannot open test file") != std::string::npos);
   fs::remove_all(dir);
 }
-
 #endif
 
 TEST_CASE("read_regular_file: at most max_bytes, and a longer file is an error naming both sizes") {
