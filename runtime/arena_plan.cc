@@ -85,7 +85,8 @@ ArenaPlan plan_arena(const fb::Model& g, const std::vector<int>& wanted_outputs)
     }
   }
   // Lifetimes per storage root: [first write, last read]. Inputs live from before op 0, outputs
-  // until after the last op (the caller reads them).
+  // until after the last op (the caller reads them). The input also lives to the end: run() runs
+  // on whatever input() holds, so a second run() must find the same input (bench does that).
   std::vector<int> first(n_tensors, kUnused), last(n_tensors, kUnused);
   auto touch = [&](int32_t t, int at) {
     const size_t r = static_cast<size_t>(groups.root(t));
@@ -107,6 +108,7 @@ ArenaPlan plan_arena(const fb::Model& g, const std::vector<int>& wanted_outputs)
   // In place: an elementwise op may write over its first input when it is that input's last
   // reader, which is known only after the full scan above.
   std::vector<int> true_last = last;
+  for (int32_t t : *g.inputs()) true_last[static_cast<size_t>(groups.root(t))] = n_ops;
   for (int32_t t : *g.outputs()) {
     const size_t r = static_cast<size_t>(groups.root(t));
     true_last[r] = n_ops;

@@ -2,6 +2,7 @@
 // where); requested outputs skip the work nobody asked for.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -67,6 +68,32 @@ TEST_CASE("a NaN or Inf in the input is refused, naming where, finite inputs sti
         in.data[in.elements - 1] = 0.5f;
         CHECK(s->run().ok());
       }
+    }
+  }
+}
+
+TEST_CASE("run() leaves the input as it was, so a second run() gives the same outputs") {
+  // The arena planner once reused the input's bytes for later tensors: a second run() without
+  // rewriting the input (egopose bench does that) ran on what the last op had left there.
+  for (const auto& file : {test::conv_swish_pool_graph(), test::se_block_graph(), test::fusion_graph()}) {
+    auto model = load(file);
+    for (int threads : {1, 2}) {
+      SessionOptions o;
+      o.threads = threads;
+      std::unique_ptr<Session> s;
+      REQUIRE(Session::create(*model, o, &s).ok());
+      const TensorView& in = s->input();
+      for (size_t i = 0; i < in.elements; ++i) in.data[i] = 0.03f * static_cast<float>(i % 11) - 0.1f;
+      const std::vector<float> written(in.data, in.data + in.elements);
+      REQUIRE(s->run().ok());
+      INFO("threads " << threads);
+      CHECK(std::equal(written.begin(), written.end(), in.data));
+      std::vector<std::vector<float>> first;
+      for (size_t k = 0; k < s->output_count(); ++k)
+        first.emplace_back(s->output(k).data, s->output(k).data + s->output(k).elements);
+      REQUIRE(s->run().ok());
+      for (size_t k = 0; k < s->output_count(); ++k)
+        CHECK(std::equal(first[k].begin(), first[k].end(), s->output(k).data));
     }
   }
 }
