@@ -72,7 +72,8 @@ int effective_threads(int requested) {
 
 Session::~Session() {
   ops_.clear();  // operators first: they reference the arena and the pool
-  if (threadpool_) pthreadpool_destroy(threadpool_);
+  for (pthreadpool_t pool : pools_)
+    if (pool) pthreadpool_destroy(pool);
   free_pages(arena_, arena_bytes_);
 }
 
@@ -93,11 +94,16 @@ Status Session::create(const Model& model, const SessionOptions& options, std::u
   std::unique_ptr<Session> s(new Session());
   s->model_ = &model;
   s->threads_ = effective_threads(options.threads);
+  s->thread_choice_ = ThreadChoice(s->threads_, options.adapt_threads);
   s->profile_ = options.profile;
-  if (s->threads_ > 1) {
-    s->threadpool_ = pthreadpool_create(static_cast<size_t>(s->threads_));
-    if (!s->threadpool_) return internal_error("cannot create a thread pool of " + std::to_string(s->threads_));
+  for (int c = 0; c < s->thread_choice_.candidate_count(); ++c) {
+    const int n = s->thread_choice_.threads_of(c);
+    if (n == 1) continue;
+    s->pools_[static_cast<size_t>(c)] = pthreadpool_create(static_cast<size_t>(n));
+    if (!s->pools_[static_cast<size_t>(c)]) return internal_error("cannot create a thread pool of " + std::to_string(n));
   }
+  // Operators take their pool at run time; creation needs none.
+  pthreadpool_t creation_pool = s->pools_[0];
 
   const ArenaPlan plan = plan_arena(g, wanted);
   s->arena_bytes_ = plan.arena_bytes;
@@ -112,12 +118,12 @@ Status Session::create(const Model& model, const SessionOptions& options, std::u
   const kernels::KernelTable& kernel_table = kernels::best_kernel_table();
   for (uint32_t i = 0; i < g.ops()->size(); ++i) {
     if (!plan.op_enabled[i]) continue;
-    OpContext ctx{&model, g.ops()->Get(i), tensor_data.data(), s->threadpool_, &kernel_table};
+    OpContext ctx{&model, g.ops()->Get(i), tensor_data.data(), creation_pool, &kernel_table};
     std::unique_ptr<PreparedOp> op;
     EGP_RETURN_IF_ERROR(create_prepared_op(ctx, &op));
     s->ops_.push_back(std::move(op));
     s->op_type_.push_back(static_cast<int>(ctx.op->params_type()));
-    s->op_pool_.push_back(op_cost(*ctx.op, g) >= kParallelCostThreshold ? s->threadpool_ : nullptr);
+    s->op_parallel_.push_back(op_cost(*ctx.op, g) >= kParallelCostThreshold);
   }
   s->packed_weight_bytes_ = xnnpack_memory_stats().live_bytes - xnn_bytes_before;
   s->op_ms_.assign(s->ops_.size(), 0.0);
@@ -147,12 +153,18 @@ Status Session::run() {
   // non-finite input would come out as finite numbers: it is refused instead.
   if (!all_finite(input_.data, input_.elements)) return non_finite_input(input_);
   ++runs_;
+  const int candidate = thread_choice_.next();
+  pthreadpool_t pool = pools_[static_cast<size_t>(candidate)];
+  const auto frame_start = std::chrono::steady_clock::now();
   for (size_t i = 0; i < ops_.size(); ++i) {
     // One loop for both modes: reading the clock only when profiling costs a predictable branch.
     const auto start = profile_ ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point();
-    EGP_RETURN_IF_ERROR(ops_[i]->run(op_pool_[i]));
+    EGP_RETURN_IF_ERROR(ops_[i]->run(op_parallel_[i] ? pool : nullptr));
     if (profile_) op_ms_[i] += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   }
+  // The first frame pays for cold caches and page faults: it would make its count look slow.
+  if (runs_ > 1)
+    thread_choice_.record(candidate, std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - frame_start).count());
   return Status();
 }
 

@@ -8,6 +8,7 @@
 
 #include <pthreadpool.h>
 
+#include <array>
 #include <chrono>
 #include <cstdint>
 #include <memory>
@@ -16,6 +17,7 @@
 
 #include "runtime/model.h"
 #include "runtime/status.h"
+#include "runtime/thread_choice.h"
 
 namespace egp {
 
@@ -27,6 +29,10 @@ struct SessionOptions {
   // 1 = run on the caller's thread; 0 = one per available core (core_count.h). More threads
   // than available cores are capped at that count.
   int threads = 1;
+  // With more than one thread: run each frame on whichever of 1, threads - 1 and threads has been
+  // fastest lately (thread_choice.h), so a core taken by someone else does not stall every op.
+  // false pins every frame to `threads` (to measure a fixed count).
+  bool adapt_threads = true;
   std::vector<std::string> outputs;  // graph outputs to compute; empty = all
   bool profile = false;              // record the time of every op
 };
@@ -72,8 +78,10 @@ class Session {
   size_t arena_bytes() const { return arena_bytes_; }
   size_t packed_weight_bytes() const { return packed_weight_bytes_; }
   size_t enabled_op_count() const { return ops_.size(); }
-  // The threads it runs on: SessionOptions::threads after effective_threads().
+  // The most threads it runs on: SessionOptions::threads after effective_threads().
   int threads() const { return threads_; }
+  // The thread counts frames may run on, and how many frames ran on each.
+  const ThreadChoice& thread_choice() const { return thread_choice_; }
   // Per op type, summed over runs since create; empty unless SessionOptions::profile.
   std::vector<OpTiming> profile() const;
 
@@ -81,14 +89,16 @@ class Session {
   Session() = default;
 
   const Model* model_ = nullptr;
-  pthreadpool_t threadpool_ = nullptr;
   int threads_ = 1;
+  ThreadChoice thread_choice_{1, false};
+  // One pool per candidate of thread_choice_ (nullptr for 1: the caller's thread).
+  std::array<pthreadpool_t, ThreadChoice::kMaxCandidates> pools_{};
   float* arena_ = nullptr;
   size_t arena_bytes_ = 0;
   size_t packed_weight_bytes_ = 0;
   std::vector<std::unique_ptr<PreparedOp>> ops_;
   std::vector<int> op_type_;  // fb::OpParams of each prepared op
-  std::vector<pthreadpool_t> op_pool_;  // the pool, or nullptr for ops too small to split
+  std::vector<bool> op_parallel_;  // false for ops too small to split
   TensorView input_;
   std::vector<TensorView> outputs_;
   bool profile_ = false;

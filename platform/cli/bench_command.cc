@@ -1,9 +1,13 @@
-// egopose bench MODEL.egp [--threads N] [--runs R] [--json] [--profile]
-// Load, prepare, first-run, median and min latency, peak RSS and (with --profile) time per op type.
+// egopose bench MODEL.egp [--threads N] [--fixed-threads] [--busy-threads K] [--runs R] [--json] [--profile]
+// Load, prepare, first-run, median and min latency, peak RSS, the frames per thread count and
+// (with --profile) time per op type.
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <random>
+#include <string>
+#include <thread>
 #include <vector>
 
 #include "kernels/isa.h"
@@ -25,11 +29,43 @@ const char* isa_in_use() { return kernels::isa_name(kernels::best_kernel_table()
 struct BenchResult {
   double load_ms = 0, prepare_ms = 0, first_ms = 0, median_ms = 0, min_ms = 0;
   size_t peak_rss = 0, arena = 0, packed = 0;
-  int runs = 0, threads = 1;
+  int runs = 0, threads = 1, busy_threads = 0;
 };
 
+// Threads that keep a core busy while the timed runs go on, as an app's render thread would.
+class BusyThreads {
+ public:
+  explicit BusyThreads(int n) {
+    for (int i = 0; i < n; ++i)
+      threads_.emplace_back([this] {
+        volatile double x = 1.0;
+        while (!stop_.load(std::memory_order_relaxed)) x = x * 1.0000001 + 1e-9;
+      });
+  }
+  ~BusyThreads() {
+    stop_ = true;
+    for (auto& t : threads_) t.join();
+  }
+
+ private:
+  std::atomic<bool> stop_{false};
+  std::vector<std::thread> threads_;
+};
+
+// "2 threads: 15 frames, 1 thread: 5 frames": where the timed frames ran (ThreadChoice).
+std::string frames_per_count(const Session& s) {
+  const ThreadChoice& c = s.thread_choice();
+  std::string r;
+  for (int i = 0; i < c.candidate_count(); ++i)
+    r += (i ? ", " : "") + std::to_string(c.threads_of(i)) + (c.threads_of(i) == 1 ? " thread: " : " threads: ") +
+         std::to_string(c.frames_on(i)) + " frames";
+  return r;
+}
+
 void print_text(const std::string& path, const BenchResult& r, const Session& s, bool profile) {
-  std::printf("model %s: %zu ops, isa %s, %d thread(s)\n", path.c_str(), s.enabled_op_count(), isa_in_use(), r.threads);
+  std::printf("model %s: %zu ops, isa %s, %d thread(s)%s, %d busy thread(s)\n", path.c_str(), s.enabled_op_count(),
+              isa_in_use(), r.threads, s.thread_choice().candidate_count() > 1 ? " adaptive" : "", r.busy_threads);
+  std::printf("frames on %s\n", frames_per_count(s).c_str());
   std::printf("load %.2f ms  prepare %.2f ms  first run %.2f ms\n", r.load_ms, r.prepare_ms, r.first_ms);
   std::printf("median %.3f ms  min %.3f ms  over %d runs\n", r.median_ms, r.min_ms, r.runs);
   std::printf("arena %.2f MB  packed weights %.2f MB  peak RSS %.2f MB\n", r.arena / 1e6, r.packed / 1e6, r.peak_rss / 1e6);
@@ -45,10 +81,15 @@ void print_text(const std::string& path, const BenchResult& r, const Session& s,
 }
 
 void print_json(const BenchResult& r, const Session& s, bool profile) {
-  std::printf("{\"threads\": %d, \"runs\": %d, \"load_ms\": %.3f, \"prepare_ms\": %.3f, \"first_run_ms\": %.3f, "
+  const ThreadChoice& c = s.thread_choice();
+  std::printf("{\"threads\": %d, \"adaptive\": %s, \"busy_threads\": %d, \"frames_per_thread_count\": {", r.threads,
+              c.candidate_count() > 1 ? "true" : "false", r.busy_threads);
+  for (int i = 0; i < c.candidate_count(); ++i)
+    std::printf("%s\"%d\": %llu", i ? ", " : "", c.threads_of(i), static_cast<unsigned long long>(c.frames_on(i)));
+  std::printf("}, \"runs\": %d, \"load_ms\": %.3f, \"prepare_ms\": %.3f, \"first_run_ms\": %.3f, "
               "\"median_ms\": %.4f, \"min_ms\": %.4f, \"peak_rss_bytes\": %zu, \"arena_bytes\": %zu, "
               "\"packed_weight_bytes\": %zu, \"ops\": %zu, \"isa\": \"%s\"",
-              r.threads, r.runs, r.load_ms, r.prepare_ms, r.first_ms, r.median_ms, r.min_ms, r.peak_rss, r.arena,
+              r.runs, r.load_ms, r.prepare_ms, r.first_ms, r.median_ms, r.min_ms, r.peak_rss, r.arena,
               r.packed, s.enabled_op_count(), isa_in_use());
   std::vector<OpTiming> p = s.profile();
   if (profile && !p.empty()) {
@@ -62,17 +103,20 @@ void print_json(const BenchResult& r, const Session& s, bool profile) {
 }  // namespace
 
 const CommandSpec kBenchSpec = {
-    "bench", "egopose bench MODEL.egp [--threads N] [--runs R] [--json] [--profile]",
+    "bench", "egopose bench MODEL.egp [--threads N] [--fixed-threads] [--busy-threads K] [--runs R] [--json] [--profile]",
     "Loads and prepares the model, runs it on a fixed image-like input and prints load, prepare,\n"
     "first-run, minimum and median latency, the arena and peak RSS, and the kernel ISA in use\n"
     "(EGP_FORCE_ISA=scalar|avx2|avx512|neon overrides it).\n\n"
-    "  --threads N   0 (default): one per available core; more than the cores are capped\n"
-    "  --runs R      timed runs after the first (default 20)\n"
-    "  --json        one JSON object instead of text\n"
-    "  --profile     time per op type as well\n\n"
+    "  --threads N       0 (default): one per available core; more than the cores are capped.\n"
+    "                    Each frame runs on whichever of 1, N-1 and N threads was fastest lately\n"
+    "  --fixed-threads   every frame on N threads (to measure one count)\n"
+    "  --busy-threads K  K threads spin while the runs are timed, as an app's render thread would\n"
+    "  --runs R          timed runs after the first (default 20)\n"
+    "  --json            one JSON object instead of text\n"
+    "  --profile         time per op type as well\n\n"
     "Exit codes: 0 ok, 1 error (the message names the file or value), 2 wrong command line.\n",
-    {"threads", "runs"},
-    {"json", "profile"}};
+    {"threads", "runs", "busy-threads"},
+    {"json", "profile", "fixed-threads"}};
 
 int bench_command(int argc, char** argv) {
   Args args;
@@ -80,6 +124,7 @@ int bench_command(int argc, char** argv) {
   BenchResult r;
   Status st = args.get_int("threads", 0, 0, kMaxSessionThreads, &r.threads);
   if (st.ok()) st = args.get_int("runs", 20, 1, 100000, &r.runs);
+  if (st.ok()) st = args.get_int("busy-threads", 0, 0, 64, &r.busy_threads);
   if (!st.ok()) return usage_error(kBenchSpec, st.message());
   if (args.positional().size() != 1) return usage_error(kBenchSpec, "needs exactly one MODEL.egp");
 
@@ -91,6 +136,7 @@ int bench_command(int argc, char** argv) {
   if (!st.ok()) return report_failure("bench", st.to_string().c_str());
   SessionOptions options;
   options.threads = r.threads;
+  options.adapt_threads = !args.has("fixed-threads");
   options.profile = args.has("profile");
   std::unique_ptr<Session> session;
   t = Clock::now();
@@ -109,10 +155,13 @@ int bench_command(int argc, char** argv) {
   st = session->run();
   r.first_ms = ms_since(t);
   std::vector<double> times;
-  for (int i = 0; st.ok() && i < r.runs; ++i) {
-    t = Clock::now();
-    st = session->run();
-    times.push_back(ms_since(t));
+  {
+    BusyThreads busy(r.busy_threads);
+    for (int i = 0; st.ok() && i < r.runs; ++i) {
+      t = Clock::now();
+      st = session->run();
+      times.push_back(ms_since(t));
+    }
   }
   if (!st.ok()) return report_failure("bench", st.to_string().c_str());
   std::sort(times.begin(), times.end());

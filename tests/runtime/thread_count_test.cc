@@ -5,6 +5,7 @@
 
 #include <time.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <thread>
@@ -65,6 +66,36 @@ TEST_CASE("threads: 0 means one per available core, and requests above the core 
   }
 }
 
+TEST_CASE("threads: an adaptive session runs frames on each of its counts with the same results") {
+  const std::vector<uint8_t> file = conv_stack_graph();
+  std::unique_ptr<Model> model;
+  REQUIRE(Model::load_buffer(file.data(), file.size(), &model).ok());
+  SessionOptions options;
+  options.threads = 2;
+  std::unique_ptr<Session> session;
+  REQUIRE(Session::create(*model, options, &session).ok());
+  const ThreadChoice& choice = session->thread_choice();
+  if (available_cores() < 2) {  // capped to one thread: nothing to choose
+    CHECK(choice.candidate_count() == 1);
+    return;
+  }
+  REQUIRE(choice.candidate_count() == 2);
+  const TensorView& in = session->input();
+  for (size_t i = 0; i < in.elements; ++i) in.data[i] = 0.01f * static_cast<float>(i % 23);
+  const TensorView& out = session->output(0);
+  std::vector<float> first;
+  const int runs = 8;
+  for (int r = 0; r < runs; ++r) {
+    REQUIRE(session->run().ok());
+    if (r == 0) first.assign(out.data, out.data + out.elements);
+    CHECK(std::equal(first.begin(), first.end(), out.data));
+  }
+  // The first frame is not timed; the next ones explore both counts (twice each) at least.
+  CHECK(choice.frames_on(0) + choice.frames_on(1) == static_cast<uint64_t>(runs - 1));
+  CHECK(choice.frames_on(0) >= 2);
+  CHECK(choice.frames_on(1) >= 2);
+}
+
 #if defined(__linux__)
 TEST_CASE("threads: a request above the core count starts no thread without a core") {
   const int cores = available_cores();
@@ -77,8 +108,15 @@ TEST_CASE("threads: a request above the core count starts no thread without a co
   std::unique_ptr<Session> session;
   REQUIRE(Session::create(*model, options, &session).ok());
   REQUIRE(session->run().ok());
-  // The caller is the pool's first thread, so a pool of `cores` adds cores - 1 workers.
-  CHECK(process_threads() - before <= cores - 1);
+  // The caller is a pool's first thread, so a pool of `cores` adds cores - 1 workers, and the
+  // adaptive session's second pool of cores - 1 (ThreadChoice) adds cores - 2.
+  CHECK(process_threads() - before <= (cores - 1) + std::max(0, cores - 2));
+  options.adapt_threads = false;
+  std::unique_ptr<Session> pinned;
+  const int before_pinned = process_threads();
+  REQUIRE(Session::create(*model, options, &pinned).ok());
+  REQUIRE(pinned->run().ok());
+  CHECK(process_threads() - before_pinned <= cores - 1);
 }
 
 TEST_CASE("threads: pool workers sleep after an op instead of spinning for the next") {

@@ -1,0 +1,58 @@
+// ThreadChoice: which of a session's thread counts runs the next frame.
+//
+// A parallel op ends at a barrier, so every one of its threads must get a core. When something
+// else holds a core (the app's render thread, another process), a worker waits for the scheduler
+// at each of the ~400 ops of a frame, and 2 threads became ~2.5x slower than 1 here. The count
+// that is fastest depends on that load, which changes, so it is measured: each candidate count
+// keeps its last kSamples frame times, frames run on the candidate with the lowest median, and
+// every kProbeInterval-th frame re-measures one of the others (round robin); a probe faster than
+// the fastest's median is repeated until the medians agree. A probe costs at most one slow frame
+// in kProbeInterval. Pure bookkeeping: no clock, no allocation after
+// construction, so it is tested with made-up times.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+
+namespace egp {
+
+class ThreadChoice {
+ public:
+  static constexpr int kMaxCandidates = 3;
+  static constexpr int kSamples = 5;
+  static constexpr int kProbeInterval = 16;
+
+  // Candidates for a session of up to `max_threads`: 1 and max_threads, and max_threads - 1 when
+  // that is a third count (one core taken by someone else is the common case: the render thread).
+  // max_threads == 1, or adapt == false, gives the single candidate max_threads.
+  ThreadChoice(int max_threads, bool adapt);
+
+  int candidate_count() const { return count_; }
+  int threads_of(int candidate) const { return threads_[static_cast<size_t>(candidate)]; }
+
+  // The candidate to run the next frame on: first each one twice (from the most threads down),
+  // then the fastest, and every kProbeInterval-th frame another one.
+  int next();
+  // The frame time of a frame run on `candidate`.
+  void record(int candidate, double ms);
+  // The candidate with the lowest median of its recent frame times (the most threads until measured).
+  int fastest() const;
+  // Frames run per candidate since construction.
+  uint64_t frames_on(int candidate) const { return frames_[static_cast<size_t>(candidate)]; }
+
+ private:
+  double median_of(int candidate) const;
+
+  int count_ = 1;
+  std::array<int, kMaxCandidates> threads_{};
+  std::array<std::array<double, kSamples>, kMaxCandidates> samples_{};
+  std::array<int, kMaxCandidates> sample_count_{};  // up to kSamples
+  std::array<int, kMaxCandidates> next_slot_{};     // ring position
+  std::array<uint64_t, kMaxCandidates> frames_{};
+  uint64_t decisions_ = 0;
+  int next_probe_ = 0;
+  int confirming_ = -1;  // a candidate that just beat the fastest, run again to confirm
+};
+
+}  // namespace egp
