@@ -12,6 +12,7 @@
 #include "runtime/op_cost.h"
 #include "runtime/page_memory.h"
 #include "runtime/ops/op_factories.h"
+#include "runtime/ops/prepared_op.h"
 #include "runtime/xnnpack_setup.h"
 
 namespace egp {
@@ -156,12 +157,14 @@ Status Session::run() {
   const int candidate = thread_choice_.next();
   pthreadpool_t pool = pools_[static_cast<size_t>(candidate)];
   const auto frame_start = std::chrono::steady_clock::now();
+  const uint64_t regions_before = parallel_regions_started();
   for (size_t i = 0; i < ops_.size(); ++i) {
     // One loop for both modes: reading the clock only when profiling costs a predictable branch.
     const auto start = profile_ ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point();
     EGP_RETURN_IF_ERROR(ops_[i]->run(op_parallel_[i] ? pool : nullptr));
     if (profile_) op_ms_[i] += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   }
+  parallel_regions_ += parallel_regions_started() - regions_before;
   // The first frame pays for cold caches and page faults: it would make its count look slow.
   if (runs_ > 1)
     thread_choice_.record(candidate, std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - frame_start).count());

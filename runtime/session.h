@@ -84,6 +84,9 @@ class Session {
   const ThreadChoice& thread_choice() const { return thread_choice_; }
   // Per op type, summed over runs since create; empty unless SessionOptions::profile.
   std::vector<OpTiming> profile() const;
+  // Parallel regions (pool calls, each ending at a barrier) per frame, averaged over the runs
+  // since create; 0 on one thread. Where a busy core stalls a multi-threaded frame.
+  double parallel_regions_per_frame() const { return runs_ ? static_cast<double>(parallel_regions_) / static_cast<double>(runs_) : 0.0; }
 
  private:
   Session() = default;
@@ -104,6 +107,7 @@ class Session {
   bool profile_ = false;
   std::vector<double> op_ms_;  // per prepared op, preallocated
   uint64_t runs_ = 0;
+  uint64_t parallel_regions_ = 0;
 };
 
 }  // namespace egp

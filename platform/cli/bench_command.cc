@@ -74,6 +74,7 @@ void print_text(const std::string& path, const BenchResult& r, const Session& s,
   std::sort(p.begin(), p.end(), [](const OpTiming& a, const OpTiming& b) { return a.total_ms > b.total_ms; });
   double total = 0;
   for (const auto& t : p) total += t.total_ms;
+  std::printf("parallel regions per frame: %.1f (each ends at a barrier; 0 on one thread)\n", s.parallel_regions_per_frame());
   std::printf("%-20s %10s %8s %7s\n", "op type", "ms/run", "calls", "share");
   const double runs = r.runs + 1;
   for (const auto& t : p)
@@ -93,6 +94,7 @@ void print_json(const BenchResult& r, const Session& s, bool profile) {
               r.packed, s.enabled_op_count(), isa_in_use());
   std::vector<OpTiming> p = s.profile();
   if (profile && !p.empty()) {
+    std::printf(", \"parallel_regions_per_frame\": %.2f", s.parallel_regions_per_frame());
     std::printf(", \"profile_ms_per_run\": {");
     for (size_t i = 0; i < p.size(); ++i) std::printf("%s\"%s\": %.4f", i ? ", " : "", p[i].type.c_str(), p[i].total_ms / (r.runs + 1));
     std::printf("}");
@@ -113,7 +115,7 @@ const CommandSpec kBenchSpec = {
     "  --busy-threads K  K threads spin while the runs are timed, as an app's render thread would\n"
     "  --runs R          timed runs after the first (default 20)\n"
     "  --json            one JSON object instead of text\n"
-    "  --profile         time per op type as well\n\n"
+    "  --profile         time per op type and parallel regions per frame as well\n\n"
     "Exit codes: 0 ok, 1 error (the message names the file or value), 2 wrong command line.\n",
     {"threads", "runs", "busy-threads"},
     {"json", "profile", "fixed-threads"}};

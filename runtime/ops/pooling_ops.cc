@@ -41,8 +41,7 @@ class XnnRunOp final : public PreparedOp {
  public:
   explicit XnnRunOp(XnnOperator op) : op_(std::move(op)) {}
   Status run(pthreadpool_t pool) override {
-    if (xnn_run_operator(op_.get(), pool) != xnn_status_success) return internal_error("xnn_run_operator failed");
-    return Status();
+    return run_xnn_operator(op_.get(), pool);
   }
 
  private:

@@ -6,6 +6,9 @@
 #pragma once
 
 #include <pthreadpool.h>
+#include <xnnpack.h>
+
+#include <cstdint>
 
 #include <memory>
 #include <string>
@@ -49,5 +52,10 @@ inline constexpr uint32_t kPoolFlags = PTHREADPOOL_FLAG_YIELD_WORKERS;
 
 // Runs fn(context, begin, count) over [0, range) in tiles on the pool.
 void parallel_for(pthreadpool_t pool, size_t range, size_t tile, pthreadpool_task_1d_tile_1d_t fn, void* context);
+// Runs a set-up XNNPACK operator on the pool (one parallel region at this XNNPACK commit).
+Status run_xnn_operator(xnn_operator_t op, pthreadpool_t pool);
+// Parallel regions (pool calls, each ending at a barrier) started on the calling thread so far:
+// Session reads it around a frame for the profile's regions per frame.
+uint64_t parallel_regions_started();
 
 }  // namespace egp

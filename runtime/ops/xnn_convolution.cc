@@ -10,7 +10,7 @@ class XnnConvolutionOp final : public PreparedOp {
   XnnConvolutionOp(XnnOperator op, ActivationPass activation) : op_(std::move(op)), activation_(activation) {}
 
   Status run(pthreadpool_t pool) override {
-    if (xnn_run_operator(op_.get(), pool) != xnn_status_success) return internal_error("xnn_run_operator failed");
+    EGP_RETURN_IF_ERROR(run_xnn_operator(op_.get(), pool));
     if (activation_.needed()) activation_.run(pool);
     return Status();
   }

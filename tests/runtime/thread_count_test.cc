@@ -96,6 +96,28 @@ TEST_CASE("threads: an adaptive session runs frames on each of its counts with t
   CHECK(choice.frames_on(1) >= 2);
 }
 
+TEST_CASE("threads: the session counts the parallel regions of a frame") {
+  const std::vector<uint8_t> file = conv_stack_graph();
+  std::unique_ptr<Model> model;
+  REQUIRE(Model::load_buffer(file.data(), file.size(), &model).ok());
+  for (int threads : {1, 2}) {
+    SessionOptions options;
+    options.threads = threads;
+    options.adapt_threads = false;
+    std::unique_ptr<Session> session;
+    REQUIRE(Session::create(*model, options, &session).ok());
+    REQUIRE(session->run().ok());
+    REQUIRE(session->run().ok());
+    INFO("threads " << session->threads());
+    if (session->threads() == 1) {
+      CHECK(session->parallel_regions_per_frame() == 0.0);
+    } else {  // 12 convolutions, each with its swish pass: one region each, or two
+      CHECK(session->parallel_regions_per_frame() >= 12.0);
+      CHECK(session->parallel_regions_per_frame() <= 24.0);
+    }
+  }
+}
+
 #if defined(__linux__)
 TEST_CASE("threads: a request above the core count starts no thread without a core") {
   const int cores = available_cores();
