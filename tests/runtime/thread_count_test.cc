@@ -5,6 +5,12 @@
 
 #include <time.h>
 
+#if defined(_WIN32)
+#include <windows.h>
+
+#include <cstddef>
+#endif
+
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
@@ -117,6 +123,37 @@ TEST_CASE("threads: the session counts the parallel regions of a frame") {
     }
   }
 }
+
+#if defined(_WIN32)
+// A HoloLens 2 as GetLogicalProcessorInformationEx describes it: four little cores (class 0), then
+// four big ones (class 1), one logical processor each; the count must be the big ones.
+TEST_CASE("threads: on Windows only the cores of the fastest efficiency class count") {
+  constexpr size_t kEntry = offsetof(SYSTEM_LOGICAL_PROCESSOR_INFORMATION_EX, Processor) + sizeof(PROCESSOR_RELATIONSHIP);
+  std::vector<unsigned char> buffer;
+  auto add = [&](LOGICAL_PROCESSOR_RELATIONSHIP relation, int efficiency, KAFFINITY mask) {
+    SYSTEM_LOGICAL_PROCESSOR_INFORMATION_EX e{};
+    e.Relationship = relation;
+    e.Size = static_cast<DWORD>(kEntry);
+    e.Processor.GroupCount = 1;
+    e.Processor.GroupMask[0].Mask = mask;
+    reinterpret_cast<BYTE*>(&e.Processor)[1] = static_cast<BYTE>(efficiency);  // EfficiencyClass
+    const auto* bytes = reinterpret_cast<const unsigned char*>(&e);
+    buffer.insert(buffer.end(), bytes, bytes + kEntry);
+  };
+  for (int core = 0; core < 4; ++core) add(RelationProcessorCore, 0, KAFFINITY(1) << core);
+  for (int core = 4; core < 8; ++core) add(RelationProcessorCore, 1, KAFFINITY(1) << core);
+  const auto size = static_cast<unsigned long>(buffer.size());
+  CHECK(fastest_class_processors(buffer.data(), size) == 4);
+  add(RelationNumaNode, 7, 0xff);  // not a core: ignored whatever its bytes say
+  CHECK(fastest_class_processors(buffer.data(), static_cast<unsigned long>(buffer.size())) == 4);
+  add(RelationProcessorCore, 1, 0x300);  // a big core with two hardware threads
+  CHECK(fastest_class_processors(buffer.data(), static_cast<unsigned long>(buffer.size())) == 6);
+  // A truncated list counts its whole entries only; a symmetric machine counts every core.
+  CHECK(fastest_class_processors(buffer.data(), size - 10) == 3);
+  CHECK(fastest_class_processors(buffer.data(), static_cast<unsigned long>(4 * kEntry)) == 4);
+  CHECK(fastest_class_processors(buffer.data(), 0) == 0);
+}
+#endif
 
 #if defined(__linux__)
 TEST_CASE("threads: a request above the core count starts no thread without a core") {
