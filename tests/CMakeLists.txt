@@ -162,9 +162,8 @@ ls '${EGP_CONVERTED_DIR}' | grep -c egp")
       set_tests_properties(cortex_a53/network_parity/${first} PROPERTIES FIXTURES_REQUIRED converted_models
                            ENVIRONMENT "${parity_env};${EGP_A53_ENV}" LABELS cortex_a53)
       # One export of the corpus of equivalent exports, whose translation head takes the general
-      # data-movement path (an egp Copy), with the NEON kernels. Opt-in until it has passed under
-      # qemu once (written, never run yet): -DEGP_EMULATED_EQUIVALENT_PARITY=ON.
-      option(EGP_EMULATED_EQUIVALENT_PARITY "Run one equivalent export's parity under the emulator" OFF)
+      # data-movement path (an egp Copy), with the NEON kernels.
+      option(EGP_EMULATED_EQUIVALENT_PARITY "Run one equivalent export's parity under the emulator" ON)
     endif()
     if(CMAKE_SYSTEM_NAME STREQUAL "Linux" AND EGP_EMULATED_EQUIVALENT_PARITY)
       set(EGP_EMULATED_EQUIVALENT "equiv_level_join_after_op13_256" CACHE STRING

@@ -35,9 +35,21 @@ if((EGP_BUILD_TESTS OR EGP_BUILD_BENCH OR EGP_BUILD_CONVERTER) AND NOT CMAKE_DIS
   set(EGP_HAVE_OPENCV ON)
   egp_find_library(opencv_core opencv2/core.hpp opencv_core opencv4)
   egp_find_library(opencv_imgproc opencv2/imgproc.hpp opencv_imgproc opencv4)
-  egp_find_library(opencv_imgcodecs opencv2/imgcodecs.hpp opencv_imgcodecs opencv4)
   set_property(TARGET egp::opencv_imgproc APPEND PROPERTY INTERFACE_LINK_LIBRARIES egp::opencv_core)
-  set_property(TARGET egp::opencv_imgcodecs APPEND PROPERTY INTERFACE_LINK_LIBRARIES egp::opencv_imgproc)
+  # imgcodecs (PNG/JPEG for the CLI's overlays and picture frames) drags in dozens of image
+  # libraries; setup_arm64.sh does not install its arm64 build, so a cross build goes without
+  # the pictures (the CLI says so when asked for one) and the host build tests them.
+  if(CMAKE_CROSSCOMPILING)
+    find_path(opencv_imgcodecs_INCLUDE_DIR opencv2/imgcodecs.hpp PATH_SUFFIXES opencv4)
+    find_library(opencv_imgcodecs_LIBRARY opencv_imgcodecs)
+    if(NOT opencv_imgcodecs_INCLUDE_DIR OR NOT opencv_imgcodecs_LIBRARY)
+      message(STATUS "egopose: no opencv_imgcodecs for the target: the CLI is built without overlays and picture frames")
+    endif()
+  endif()
+  if(NOT CMAKE_CROSSCOMPILING OR (opencv_imgcodecs_INCLUDE_DIR AND opencv_imgcodecs_LIBRARY))
+    egp_find_library(opencv_imgcodecs opencv2/imgcodecs.hpp opencv_imgcodecs opencv4)
+    set_property(TARGET egp::opencv_imgcodecs APPEND PROPERTY INTERFACE_LINK_LIBRARIES egp::opencv_imgproc)
+  endif()
 elseif(EGP_BUILD_TESTS OR EGP_BUILD_BENCH)
   message(FATAL_ERROR "egopose: the tests and benchmarks need OpenCV (its pre-processing is their reference); "
                       "configure with -DEGP_BUILD_TESTS=OFF -DEGP_BUILD_BENCH=OFF for a build without it")
