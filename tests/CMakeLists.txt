@@ -166,7 +166,7 @@ ls '${EGP_CONVERTED_DIR}' | grep -c egp")
       option(EGP_EMULATED_EQUIVALENT_PARITY "Run one equivalent export's parity under the emulator" ON)
     endif()
     if(CMAKE_SYSTEM_NAME STREQUAL "Linux" AND EGP_EMULATED_EQUIVALENT_PARITY)
-      set(EGP_EMULATED_EQUIVALENT "equiv_level_join_after_op13_256" CACHE STRING
+      set(EGP_EMULATED_EQUIVALENT "equiv_level_join_after_op13_256_sp" CACHE STRING
           "The equivalent export (tools/export_equivalents.py) the emulated parity runs")
       set(equivalent_dir ${CMAKE_BINARY_DIR}/converted_equivalents)
       add_test(NAME convert_equivalent_models
