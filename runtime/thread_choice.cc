@@ -38,6 +38,7 @@ void ThreadChoice::record(int candidate, double ms) {
   next_slot_[c] = (next_slot_[c] + 1) % kSamples;
   sample_count_[c] = std::min(sample_count_[c] + 1, kSamples);
   ++frames_[c];
+  update_choice();
 }
 
 double ThreadChoice::median_of(int candidate) const {
@@ -51,16 +52,18 @@ double ThreadChoice::median_of(int candidate) const {
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
-int ThreadChoice::fastest() const {
-  int best = 0;
-  double best_ms = 0;
-  bool any = false;
+int ThreadChoice::fastest() const { return chosen_; }
+
+void ThreadChoice::update_choice() {
+  if (sample_count_[static_cast<size_t>(chosen_)] == 0) return;
+  int best = chosen_;
+  double best_ms = median_of(chosen_) * kSwitchRatio;
   for (int c = 0; c < count_; ++c) {
-    if (sample_count_[static_cast<size_t>(c)] == 0) continue;
+    if (c == chosen_ || sample_count_[static_cast<size_t>(c)] == 0) continue;
     const double m = median_of(c);
-    if (!any || m < best_ms) best = c, best_ms = m, any = true;
+    if (m < best_ms) best = c, best_ms = m;
   }
-  return best;
+  chosen_ = best;
 }
 
 }  // namespace egp

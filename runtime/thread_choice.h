@@ -2,13 +2,14 @@
 //
 // A parallel op ends at a barrier, so every one of its threads must get a core. When something
 // else holds a core (the app's render thread, another process), a worker waits for the scheduler
-// at each of the ~400 ops of a frame, and 2 threads became ~2.5x slower than 1 here. The count
-// that is fastest depends on that load, which changes, so it is measured: each candidate count
-// keeps its last kSamples frame times, frames run on the candidate with the lowest median, and
-// every kProbeInterval-th frame re-measures one of the others (round robin); a probe faster than
-// the fastest's median is repeated until the medians agree. A probe costs at most one slow frame
-// in kProbeInterval. Pure bookkeeping: no clock, no allocation after
-// construction, so it is tested with made-up times.
+// at each of the ~200 parallel ops of a frame, and 2 threads became ~2.5x slower than 1 here.
+// The count that is fastest depends on that load, which changes, so it is measured: each
+// candidate count keeps its last kSamples frame times, frames run on the candidate with the
+// lowest median (by a kSwitchRatio margin over the current one), and every kProbeInterval-th
+// frame re-measures one of the others (round robin); a probe faster than the current median is
+// repeated until the medians agree. A probe costs at most one slow frame in kProbeInterval.
+// Pure bookkeeping: no clock, no allocation after construction, so it is tested with made-up
+// times.
 #pragma once
 
 #include <array>
@@ -22,6 +23,9 @@ class ThreadChoice {
   static constexpr int kMaxCandidates = 3;
   static constexpr int kSamples = 5;
   static constexpr int kProbeInterval = 16;
+  // Another count takes over when its median is below this share of the current one's: noise
+  // between two close counts does not flip frames back and forth.
+  static constexpr double kSwitchRatio = 0.9;
 
   // Candidates for a session of up to `max_threads`: 1 and max_threads, and max_threads - 1 when
   // that is a third count (one core taken by someone else is the common case: the render thread).
@@ -36,13 +40,15 @@ class ThreadChoice {
   int next();
   // The frame time of a frame run on `candidate`.
   void record(int candidate, double ms);
-  // The candidate with the lowest median of its recent frame times (the most threads until measured).
+  // The candidate frames run on: the most threads until measured, then the one with the lowest
+  // median of its recent frame times (with kSwitchRatio's margin against the current one).
   int fastest() const;
   // Frames run per candidate since construction.
   uint64_t frames_on(int candidate) const { return frames_[static_cast<size_t>(candidate)]; }
 
  private:
   double median_of(int candidate) const;
+  void update_choice();
 
   int count_ = 1;
   std::array<int, kMaxCandidates> threads_{};
@@ -52,6 +58,7 @@ class ThreadChoice {
   std::array<uint64_t, kMaxCandidates> frames_{};
   uint64_t decisions_ = 0;
   int next_probe_ = 0;
+  int chosen_ = 0;
   int confirming_ = -1;  // a candidate that just beat the fastest, run again to confirm
 };
 
