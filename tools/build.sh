@@ -3,9 +3,10 @@
 # (AddressSanitizer + UndefinedBehaviorSanitizer, built with clang), or arm64 (cross-compiled
 # with clang, tests under qemu-aarch64; arm64-gcc: the same with the gcc cross compiler). The
 # arm64 flavours need tools/setup_arm64.sh, and the release build's egopose to convert the
-# parity models (the converter is not cross-built; EGP_HOST_EGOPOSE names another). windows-arm64 and windows-x64 cross-compile
-# egopose.dll, the CLI and the tests with Zig (tools/setup_windows.sh, run from here); the x64
-# tests run under wine64. windows-arm64-uwp builds only egopose.dll, as for a UWP app container.
+# parity models (the converter is not cross-built; EGP_HOST_EGOPOSE names another one).
+# windows-arm64 and windows-x64 cross-compile egopose.dll, the CLI and the tests with Zig
+# (tools/setup_windows.sh, run from here); the x64 tests run under wine64. windows-arm64-uwp
+# builds only egopose.dll, as for a UWP app container.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 flavour=${1:-release}
