@@ -11,14 +11,17 @@ namespace egp {
 namespace {
 
 const cli::CommandSpec kConvertSpec = {
-    "convert", "egopose convert MODEL.onnx [-o MODEL.egp] [--dump]",
+    "convert", "egopose convert MODEL.onnx [-o MODEL.egp] [--precision fp32|fp16] [--dump]",
     "Converts an ONNX export of the HMD-EgoPose network (opset 9..17) into the .egp graph the runtime\n"
     "loads. The file is checked by the runtime's loader before it is written; on any error nothing is\n"
     "written and an existing output is left as it was.\n\n"
     "  -o, --output PATH  output file (default: MODEL with .egp instead of .onnx)\n"
+    "  --precision P      how weights and biases are stored: fp32 (default) or fp16 (IEEE half:\n"
+    "                     half the file; the runtime computes in fp16 where the CPU has FP16\n"
+    "                     arithmetic and widens them to fp32 elsewhere; a weight beyond 65504 fails)\n"
     "  --dump             print the optimized graph: op counts and one line per op\n\n"
     "Exit codes: 0 ok, 1 error (the message names the node, file or value), 2 wrong command line.\n",
-    {"output"},
+    {"output", "precision"},
     {"dump"}};
 
 std::string with_thousands(uint64_t v) {
@@ -45,9 +48,9 @@ void print_report(const ConvertOptions& options, const ConvertReport& r) {
   std::printf("  source:  opset %lld, %s, input [%s]\n", static_cast<long long>(r.opset), r.producer.c_str(), shape.c_str());
   std::printf("  before:  %d ONNX nodes: %s\n", r.onnx_node_count, convert::format_op_counts(r.onnx_op_counts).c_str());
   std::printf("  after:   %d egp ops: %s\n", r.egp_op_count, convert::format_op_counts(r.egp_op_counts).c_str());
-  std::printf("  size:    .egp %s bytes (graph %s, weights %s in %d buffers, %d references shared) vs .onnx %s bytes\n",
+  std::printf("  size:    .egp %s bytes (graph %s, %s weights %s in %d buffers, %d references shared) vs .onnx %s bytes\n",
               with_thousands(r.egp_file_bytes).c_str(), with_thousands(r.graph_bytes).c_str(),
-              with_thousands(r.weights_bytes).c_str(), r.buffer_count, r.deduplicated_buffers,
+              weight_precision_name(r.precision), with_thousands(r.weights_bytes).c_str(), r.buffer_count, r.deduplicated_buffers,
               with_thousands(r.onnx_file_bytes).c_str());
   std::printf("  arena:   %s bytes (runtime plan_arena, all outputs)\n", with_thousands(r.arena_bytes).c_str());
   std::printf("  time:    %.3f s\n", r.seconds);
@@ -64,6 +67,8 @@ int convert_command_main(int argc, char** argv) {
   options.input_path = args.positional()[0];
   options.output_path = args.get("output");
   options.dump = args.has("dump");
+  if (args.has("precision") && !parse_weight_precision(args.get("precision"), &options.precision))
+    return cli::usage_error(kConvertSpec, "--precision must be fp32 or fp16, got '" + args.get("precision") + "'");
   if (options.output_path.empty()) options.output_path = default_output(options.input_path);
 
   ConvertReport report;

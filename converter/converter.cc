@@ -18,6 +18,19 @@ namespace {
 constexpr const char* kProducer = "egopose convert 0.1.0";
 }
 
+const char* weight_precision_name(WeightPrecision p) { return p == WeightPrecision::kFp16 ? "fp16" : "fp32"; }
+
+bool parse_weight_precision(const std::string& name, WeightPrecision* out) {
+  if (name == "fp32") {
+    *out = WeightPrecision::kFp32;
+  } else if (name == "fp16") {
+    *out = WeightPrecision::kFp16;
+  } else {
+    return false;
+  }
+  return true;
+}
+
 Status convert_onnx_to_bytes(const ConvertOptions& options, std::vector<uint8_t>* egp_file, ConvertReport* report) {
   const auto start = std::chrono::steady_clock::now();
   *report = ConvertReport();
@@ -39,7 +52,9 @@ Status convert_onnx_to_bytes(const ConvertOptions& options, std::vector<uint8_t>
   if (options.dump) report->dump = convert::dump_graph(graph);
 
   convert::EmitStats stats;
-  const Status emitted = convert::build_egp_file(graph, kProducer, egp_file, &stats);
+  const convert::WeightStorage storage =
+      options.precision == WeightPrecision::kFp16 ? convert::WeightStorage::kFloat16 : convert::WeightStorage::kFloat32;
+  const Status emitted = convert::build_egp_file(graph, kProducer, storage, egp_file, &stats);
   if (!emitted.ok()) return Status(emitted.code(), options.input_path + ": " + emitted.message());
   report->egp_op_counts = convert::count_ops(graph);
   for (const auto& c : report->egp_op_counts) report->egp_op_count += c.second;
@@ -48,6 +63,7 @@ Status convert_onnx_to_bytes(const ConvertOptions& options, std::vector<uint8_t>
   report->deduplicated_buffers = stats.deduplicated_buffers;
   report->graph_bytes = stats.graph_bytes;
   report->weights_bytes = stats.weights_bytes;
+  report->precision = options.precision;
   report->egp_file_bytes = egp_file->size();
 
   // The runtime's own plan (all outputs requested), so the figure matches what Session needs.

@@ -10,12 +10,21 @@
 
 namespace egp {
 
+enum class WeightPrecision { kFp32, kFp16 };
+
+// "fp32" / "fp16" (the --precision values).
+const char* weight_precision_name(WeightPrecision p);
+bool parse_weight_precision(const std::string& name, WeightPrecision* out);
+
 struct ConvertOptions {
   std::string input_path;   // MODEL.onnx
   std::string output_path;  // MODEL.egp; written via MODEL.egp.tmp + rename
   bool dump = false;        // fill ConvertReport::dump with the optimized graph
   // Input H and W must be multiples of this (the network's P7 stride).
   int64_t input_size_multiple = 128;
+  // kFp16 stores weights and biases as IEEE half: half the file, and what the runtime computes
+  // fp16 from where the CPU has FP16 arithmetic (it widens them to fp32 elsewhere).
+  WeightPrecision precision = WeightPrecision::kFp32;
 };
 
 struct ConvertReport {
@@ -33,6 +42,7 @@ struct ConvertReport {
   uint64_t egp_file_bytes = 0;
   uint64_t graph_bytes = 0;
   uint64_t weights_bytes = 0;
+  WeightPrecision precision = WeightPrecision::kFp32;  // of the weights as written
   uint64_t arena_bytes = 0;  // runtime/arena_plan.h's plan for the converted graph
   double seconds = 0.0;
   std::string dump;

@@ -5,7 +5,7 @@
 #include <cstring>
 
 namespace egp::kernels {
-#if EGP_KERNELS_X86
+#if EGP_KERNELS_X86 || EGP_KERNELS_NEON
 namespace {
 
 bool cpuinfo_ready() {
@@ -42,6 +42,15 @@ bool isa_available(Isa isa) {
 #endif
   }
   return false;
+}
+
+bool fp16_arithmetic_available() {
+#if EGP_KERNELS_NEON
+  // The same probe XNNPACK's f16 operators dispatch on (they refuse to run without it).
+  return cpuinfo_ready() && cpuinfo_has_arm_neon_fp16_arith();
+#else
+  return false;
+#endif
 }
 
 Isa detect_best_isa() {

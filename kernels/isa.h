@@ -13,6 +13,10 @@ inline constexpr Isa kAllIsas[] = {Isa::kScalar, Isa::kAvx2, Isa::kAvx512, Isa::
 // always available. Thread-safe.
 bool isa_available(Isa isa);
 
+// True on an aarch64 CPU with the ARMv8.2 FP16 arithmetic instructions (FEAT_FP16: Cortex-A55,
+// A75, A76...), the condition for the fp16 kernels and XNNPACK's f16 operators. Thread-safe.
+bool fp16_arithmetic_available();
+
 // The fastest available ISA: kAvx512 > kAvx2 > kScalar on x86-64, kNeon on aarch64.
 Isa detect_best_isa();
 

@@ -68,6 +68,11 @@ typedef int32_t egopose_status_t;
 #define EGOPOSE_DECODE_CONSISTENT 0 /* the real camera, corrected for the crop offset and scale */
 #define EGOPOSE_DECODE_ORIGINAL 1   /* the original workstation decoding (480/480/128/128, 1000, 1) */
 
+/* Arithmetic precision (egopose_options_t.precision). Inputs and results are float32 always. */
+#define EGOPOSE_PRECISION_AUTO 0 /* fp16 where the CPU has FP16 arithmetic and the model stores fp16 weights */
+#define EGOPOSE_PRECISION_FP32 1 /* fp32 (fp16 weights are widened when the engine is created) */
+#define EGOPOSE_PRECISION_FP16 2 /* fp16 arithmetic; create fails (UNSUPPORTED) on a CPU without it */
+
 typedef struct egopose_engine egopose_engine_t;
 
 /* A camera frame. The engine reads the pixels during the call only (submit copies them). */
@@ -108,6 +113,8 @@ typedef struct egopose_options {
   double filter_beta_translation; /* default 4 */
   double filter_beta_rotation;    /* default 0.3 */
   double filter_d_cutoff;         /* Hz, default 1 */
+  /* Appended after version 1 (a version-1 struct_size gets the default): */
+  int32_t precision;              /* EGOPOSE_PRECISION_*, default AUTO; fixed at create */
 } egopose_options_t;
 
 /* One frame's result. Filled by estimate/latest_result; read the fields freely afterwards. */

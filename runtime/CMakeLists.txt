@@ -27,6 +27,7 @@ add_library(egp_runtime STATIC
   page_memory.cc
   xnnpack_setup.cc
   session.cc
+  precision.cc
   core_count.cc
   ops/prepared_op.cc
   ops/op_factories.cc

@@ -44,24 +44,38 @@ Status Model::from_file(std::unique_ptr<MappedFile> file, const std::string& whe
   if (!fb::VerifyModelBuffer(verifier))
     return invalid_model(where + ": the graph flatbuffer is corrupt (flatbuffers verifier failed)");
   const fb::Model* graph = fb::GetModel(graph_bytes);
-  EGP_RETURN_IF_ERROR(check_model_graph(*graph, static_cast<size_t>(h.weights_size), where));
+  EGP_RETURN_IF_ERROR(check_model_graph(*graph, bytes + h.weights_offset, static_cast<size_t>(h.weights_size), where));
 
   std::unique_ptr<Model> model(new Model());
   model->file_ = std::move(file);
   model->graph_ = graph;
   model->weights_offset_ = static_cast<size_t>(h.weights_offset);
   model->weights_size_ = static_cast<size_t>(h.weights_size);
+  for (const fb::Buffer* b : *graph->buffers()) model->has_half_weights_ |= b->dtype() == fb::DataType::FLOAT16;
   *out = std::move(model);
   return Status();
 }
 
+fb::DataType Model::buffer_dtype(int buffer_index) const {
+  return graph_->buffers()->Get(static_cast<uint32_t>(buffer_index))->dtype();
+}
+
 const float* Model::buffer_floats(int buffer_index) const {
+  if (buffer_dtype(buffer_index) != fb::DataType::FLOAT32) return nullptr;
+  return reinterpret_cast<const float*>(buffer_data(buffer_index));
+}
+
+const uint8_t* Model::buffer_data(int buffer_index) const {
   const fb::Buffer* b = graph_->buffers()->Get(static_cast<uint32_t>(buffer_index));
-  return reinterpret_cast<const float*>(file_->data() + weights_offset_ + b->offset());
+  return file_->data() + weights_offset_ + b->offset();
 }
 
 size_t Model::buffer_bytes(int buffer_index) const {
   return static_cast<size_t>(graph_->buffers()->Get(static_cast<uint32_t>(buffer_index))->size());
+}
+
+size_t Model::buffer_elements(int buffer_index) const {
+  return buffer_bytes(buffer_index) / (buffer_dtype(buffer_index) == fb::DataType::FLOAT16 ? 2 : 4);
 }
 
 void Model::prefetch_buffer(int buffer_index) const {

@@ -23,8 +23,15 @@ class Model {
 
   const fb::Model& graph() const { return *graph_; }
   const fb::Tensor& tensor(int index) const { return *graph_->tensors()->Get(static_cast<uint32_t>(index)); }
+  fb::DataType buffer_dtype(int buffer_index) const;
+  // The values of a FLOAT32 buffer (nullptr for a FLOAT16 one).
   const float* buffer_floats(int buffer_index) const;
+  // The little-endian halves of a FLOAT16 buffer (runtime/format/half_float.h), 2-byte aligned.
+  const uint8_t* buffer_data(int buffer_index) const;
   size_t buffer_bytes(int buffer_index) const;
+  size_t buffer_elements(int buffer_index) const;
+  // True when any weight buffer is FLOAT16 (`egopose convert --precision fp16`).
+  bool has_half_weights() const { return has_half_weights_; }
   size_t weights_bytes() const { return weights_size_; }
   size_t file_bytes() const { return file_->size(); }
   // Maps a weight buffer's pages in one go before it is packed.
@@ -42,9 +49,10 @@ class Model {
   const fb::Model* graph_ = nullptr;
   size_t weights_offset_ = 0;
   size_t weights_size_ = 0;
+  bool has_half_weights_ = false;
 };
 
 // Semantic checks after the flatbuffers verifier (model_checks.cc). `where` prefixes messages.
-Status check_model_graph(const fb::Model& graph, size_t weights_size, const std::string& where);
+Status check_model_graph(const fb::Model& graph, const uint8_t* weights, size_t weights_size, const std::string& where);
 
 }  // namespace egp

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "runtime/format/file_header.h"
+#include "runtime/format/half_float.h"
 #include "runtime/model.h"
 
 namespace egp {
@@ -25,8 +26,8 @@ std::string shape_string(const Shape& s) {
 
 class GraphChecker {
  public:
-  GraphChecker(const fb::Model& g, size_t weights_size, std::string where)
-      : g_(g), weights_size_(weights_size), where_(std::move(where)) {}
+  GraphChecker(const fb::Model& g, const uint8_t* weights, size_t weights_size, std::string where)
+      : g_(g), weights_(weights), weights_size_(weights_size), where_(std::move(where)) {}
 
   Status check() {
     if (!g_.tensors() || !g_.buffers() || !g_.ops() || !g_.inputs() || !g_.outputs())
@@ -87,10 +88,40 @@ class GraphChecker {
       if (b->offset() > weights_size_ || b->size() > weights_size_ - b->offset())
         return fail(name + ": offset " + std::to_string(b->offset()) + " + size " + std::to_string(b->size()) +
                     " lies outside the weights segment of " + std::to_string(weights_size_) + " bytes");
-      if (b->dtype() != fb::DataType::FLOAT32) return unsupported(where_ + ": " + name + ": only FLOAT32 weights are supported");
-      if (b->size() % 4 != 0) return fail(name + ": size is not a whole number of floats");
+      if (b->dtype() == fb::DataType::FLOAT32) {
+        if (b->size() % 4 != 0) return fail(name + ": size " + std::to_string(b->size()) + " is not a whole number of floats");
+      } else if (b->dtype() == fb::DataType::FLOAT16) {
+        EGP_RETURN_IF_ERROR(check_half_buffer(*b, name));
+      } else {
+        return unsupported(where_ + ": " + name + ": dtype " + fb::EnumNameDataType(b->dtype()) +
+                           " (weights are FLOAT32 or FLOAT16)");
+      }
     }
     return Status();
+  }
+
+  // fp16 weights came with schema_version 3; every value must be finite: a NaN or Inf weight would
+  // poison every output, and the converter never writes one (it refuses weights beyond 65504).
+  Status check_half_buffer(const fb::Buffer& b, const std::string& name) const {
+    if (g_.schema_version() < kSchemaVersionHalfWeights)
+      return fail(name + ": FLOAT16 weights need schema_version " + std::to_string(kSchemaVersionHalfWeights) +
+                  ", the file says " + std::to_string(g_.schema_version()));
+    if (b.size() % 2 != 0) return fail(name + ": size " + std::to_string(b.size()) + " is not a whole number of halves");
+    const uint8_t* p = weights_ + b.offset();
+    for (uint64_t i = 0; i < b.size() / 2; ++i) {
+      const uint16_t h = load_half_le(p + 2 * i);
+      if (!half_bits_finite(h))
+        return fail(name + ": FLOAT16 element " + std::to_string(i) + " is " + (h & 0x3ffu ? "NaN" : "Inf") +
+                    " (bits 0x" + hex16(h) + ")");
+    }
+    return Status();
+  }
+
+  static std::string hex16(uint16_t v) {
+    const char* digits = "0123456789abcdef";
+    std::string s(4, '0');
+    for (int i = 0; i < 4; ++i) s[static_cast<size_t>(3 - i)] = digits[(v >> (4 * i)) & 0xf];
+    return s;
   }
 
   Status check_io() {
@@ -189,13 +220,16 @@ class GraphChecker {
     return Status();
   }
 
-  Status expect_buffer(int32_t buffer, int64_t floats, const char* what) const {
+  // `elements` values of the buffer's dtype (checked in check_buffers: FLOAT32 or FLOAT16).
+  Status expect_buffer(int32_t buffer, int64_t elements, const char* what) const {
     if (buffer < 0 || static_cast<uint32_t>(buffer) >= g_.buffers()->size())
       return fail(op_name_ + ": " + what + " buffer index " + std::to_string(buffer) + " is out of range");
-    const uint64_t bytes = g_.buffers()->Get(static_cast<uint32_t>(buffer))->size();
-    if (bytes != static_cast<uint64_t>(floats) * 4)
-      return fail(op_name_ + ": " + what + " buffer " + std::to_string(buffer) + " holds " + std::to_string(bytes) +
-                  " bytes, expected " + std::to_string(floats * 4));
+    const fb::Buffer* b = g_.buffers()->Get(static_cast<uint32_t>(buffer));
+    const int64_t element_bytes = b->dtype() == fb::DataType::FLOAT16 ? 2 : 4;
+    if (b->size() != static_cast<uint64_t>(elements * element_bytes))
+      return fail(op_name_ + ": " + what + " buffer " + std::to_string(buffer) + " (" + fb::EnumNameDataType(b->dtype()) +
+                  ") holds " + std::to_string(b->size()) + " bytes, expected " + std::to_string(elements * element_bytes) +
+                  " (" + std::to_string(elements) + " elements)");
     return Status();
   }
 
@@ -380,6 +414,7 @@ class GraphChecker {
   }
 
   const fb::Model& g_;
+  const uint8_t* weights_;  // the weights segment
   size_t weights_size_;
   std::string where_;
   std::vector<Shape> shapes_;
@@ -390,8 +425,8 @@ class GraphChecker {
 
 }  // namespace
 
-Status check_model_graph(const fb::Model& graph, size_t weights_size, const std::string& where) {
-  return GraphChecker(graph, weights_size, where).check();
+Status check_model_graph(const fb::Model& graph, const uint8_t* weights, size_t weights_size, const std::string& where) {
+  return GraphChecker(graph, weights, weights_size, where).check();
 }
 
 }  // namespace egp

@@ -88,10 +88,13 @@ Status Session::create(const Model& model, const SessionOptions& options, std::u
     if (i < 0) return invalid_argument("the model has no output named '" + name + "'");
     wanted.push_back(i);
   }
+  Precision precision = Precision::kFp32;
+  EGP_RETURN_IF_ERROR(resolve_precision(options.precision, model, &precision));
   EGP_RETURN_IF_ERROR(ensure_xnnpack_initialized());
 
   std::unique_ptr<Session> s(new Session());
   s->model_ = &model;
+  s->precision_ = precision;
   s->threads_ = effective_threads(options.threads);
   s->profile_ = options.profile;
   if (s->threads_ > 1) {

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "runtime/model.h"
+#include "runtime/precision.h"
 #include "runtime/status.h"
 
 namespace egp {
@@ -29,6 +30,7 @@ struct SessionOptions {
   int threads = 1;
   std::vector<std::string> outputs;  // graph outputs to compute; empty = all
   bool profile = false;              // record the time of every op
+  Precision precision = Precision::kAuto;  // see runtime/precision.h
 };
 
 struct TensorView {
@@ -74,6 +76,8 @@ class Session {
   size_t enabled_op_count() const { return ops_.size(); }
   // The threads it runs on: SessionOptions::threads after effective_threads().
   int threads() const { return threads_; }
+  // What it computes in: SessionOptions::precision after resolve_precision() (kFp32 or kFp16).
+  Precision precision() const { return precision_; }
   // Per op type, summed over runs since create; empty unless SessionOptions::profile.
   std::vector<OpTiming> profile() const;
 
@@ -83,6 +87,7 @@ class Session {
   const Model* model_ = nullptr;
   pthreadpool_t threadpool_ = nullptr;
   int threads_ = 1;
+  Precision precision_ = Precision::kFp32;
   float* arena_ = nullptr;
   size_t arena_bytes_ = 0;
   size_t packed_weight_bytes_ = 0;

@@ -23,6 +23,10 @@ namespace EgoPose
 
     public enum DecodeMode { Consistent = 0, Original = 1 }
 
+    // Options.Precision: Auto computes in fp16 where the CPU has FP16 arithmetic and the model
+    // stores fp16 weights; Fp16 fails (Unsupported) on a CPU without it.
+    public enum Precision { Auto = 0, Fp32 = 1, Fp16 = 2 }
+
     [StructLayout(LayoutKind.Sequential)]
     public struct Options  // egopose_options_t
     {
@@ -43,6 +47,7 @@ namespace EgoPose
         public double FilterBetaTranslation;
         public double FilterBetaRotation;
         public double FilterDCutoff;
+        public int Precision;  // EgoPose.Precision; appended after API version 1
     }
 
     [StructLayout(LayoutKind.Sequential)]

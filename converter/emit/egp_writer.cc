@@ -10,6 +10,7 @@
 
 #include "runtime/format/egp_generated.h"
 #include "runtime/format/file_header.h"
+#include "runtime/format/half_float.h"
 #include "runtime/model.h"
 
 namespace egp::convert {
@@ -28,6 +29,20 @@ std::vector<uint8_t> float_bytes(const std::vector<float>& values) {
   return out;
 }
 
+// Little-endian IEEE half bytes; fails naming the value when one does not fit.
+Status half_bytes(const std::vector<float>& values, const std::string& what, std::vector<uint8_t>* out) {
+  out->resize(values.size() * 2);
+  for (size_t i = 0; i < values.size(); ++i) {
+    const uint16_t h = float_to_half_bits(values[i]);
+    if (!half_bits_finite(h))
+      return unsupported(what + ": element " + std::to_string(i) + " = " + std::to_string(values[i]) +
+                         " does not fit fp16 (|w| <= 65504); convert with --precision fp32");
+    (*out)[i * 2] = static_cast<uint8_t>(h);
+    (*out)[i * 2 + 1] = static_cast<uint8_t>(h >> 8);
+  }
+  return Status::ok_status();
+}
+
 uint64_t fnv1a(const std::vector<uint8_t>& bytes) {
   uint64_t h = 1469598103934665603ull;
   for (uint8_t b : bytes) h = (h ^ b) * 1099511628211ull;
@@ -36,7 +51,10 @@ uint64_t fnv1a(const std::vector<uint8_t>& bytes) {
 
 class Writer {
  public:
-  Writer(const Graph& graph, EmitStats* stats) : graph_(graph), stats_(*stats), fbb_(1 << 20) {}
+  Writer(const Graph& graph, WeightStorage storage, EmitStats* stats)
+      : graph_(graph), storage_(storage), stats_(*stats), fbb_(1 << 20) {
+    if (storage_ == WeightStorage::kFloat16) schema_version_ = kSchemaVersionHalfWeights;
+  }
 
   Status build(const std::string& producer, std::vector<uint8_t>* file) {
     EGP_RETURN_IF_ERROR(assign_tensors());
@@ -51,7 +69,7 @@ class Writer {
     EGP_RETURN_IF_ERROR(build_tensors(&tensors));
     std::vector<flatbuffers::Offset<fb::Buffer>> buffers;
     for (const BufferSlot& b : buffers_) {
-      buffers.push_back(fb::CreateBuffer(fbb_, b.offset, b.bytes.size(), fb::DataType::FLOAT32));
+      buffers.push_back(fb::CreateBuffer(fbb_, b.offset, b.bytes.size(), buffer_dtype()));
     }
     std::vector<int32_t> inputs, outputs;
     for (ValueId v : graph_.inputs) inputs.push_back(tensor_index_.at(v));
@@ -149,20 +167,31 @@ class Writer {
     return Status::ok_status();
   }
 
+  fb::DataType buffer_dtype() const {
+    return storage_ == WeightStorage::kFloat16 ? fb::DataType::FLOAT16 : fb::DataType::FLOAT32;
+  }
+
   // Buffer index for a constant, reusing an identical one (the heads share weights across levels).
-  int32_t buffer_for(ValueId id) {
+  Status buffer_for(ValueId id, int32_t* index_out) {
     auto cached = buffer_of_value_.find(id);
     if (cached != buffer_of_value_.end()) {
       ++stats_.deduplicated_buffers;
-      return cached->second;
+      *index_out = cached->second;
+      return Status::ok_status();
     }
-    std::vector<uint8_t> bytes = float_bytes(graph_.value(id).data->floats);
+    std::vector<uint8_t> bytes;
+    if (storage_ == WeightStorage::kFloat16) {
+      EGP_RETURN_IF_ERROR(half_bytes(graph_.value(id).data->floats, "weights " + graph_.describe_value(id), &bytes));
+    } else {
+      bytes = float_bytes(graph_.value(id).data->floats);
+    }
     const uint64_t hash = fnv1a(bytes);
     for (int32_t candidate : by_hash_[hash]) {
       if (buffers_[candidate].bytes == bytes) {
         ++stats_.deduplicated_buffers;
         buffer_of_value_[id] = candidate;
-        return candidate;
+        *index_out = candidate;
+        return Status::ok_status();
       }
     }
     const int32_t index = static_cast<int32_t>(buffers_.size());
@@ -171,7 +200,8 @@ class Writer {
     buffers_.push_back({std::move(bytes), offset});
     by_hash_[hash].push_back(index);
     buffer_of_value_[id] = index;
-    return index;
+    *index_out = index;
+    return Status::ok_status();
   }
 
   Status build_op(int n, flatbuffers::Offset<fb::Op>* op) {
@@ -191,8 +221,9 @@ class Writer {
     const std::string& t = node.op_type;
     if (node.is_egp_conv()) {
       inputs.push_back(tensor_index_.at(node.inputs[0]));
-      const int32_t weights = buffer_for(node.inputs[1]);
-      const int32_t bias = node.inputs.size() > 2 && node.inputs[2] != kNoValue ? buffer_for(node.inputs[2]) : -1;
+      int32_t weights = -1, bias = -1;
+      EGP_RETURN_IF_ERROR(buffer_for(node.inputs[1], &weights));
+      if (node.inputs.size() > 2 && node.inputs[2] != kNoValue) EGP_RETURN_IF_ERROR(buffer_for(node.inputs[2], &bias));
       if (t == egp_op::kConv2D) {
         type = fb::OpParams::Conv2D;
         params = fb::CreateConv2D(fbb_, i32(k[0]), i32(k[1]), i32(s[0]), i32(s[1]), i32(p[0]), i32(p[1]), i32(p[2]), i32(p[3]),
@@ -263,6 +294,7 @@ class Writer {
   }
 
   const Graph& graph_;
+  WeightStorage storage_;
   // The lowest version that has every op used (older runtimes keep reading older files).
   uint32_t schema_version_ = kSchemaVersionBase;
   EmitStats& stats_;
@@ -277,10 +309,11 @@ class Writer {
 
 }  // namespace
 
-Status build_egp_file(const Graph& graph, const std::string& producer, std::vector<uint8_t>* file, EmitStats* stats) {
+Status build_egp_file(const Graph& graph, const std::string& producer, WeightStorage storage, std::vector<uint8_t>* file,
+                      EmitStats* stats) {
   if (!graph.nhwc) return internal_error("build_egp_file needs the NHWC graph (run convert_to_nhwc)");
   *stats = EmitStats();
-  EGP_RETURN_IF_ERROR(Writer(graph, stats).build(producer, file));
+  EGP_RETURN_IF_ERROR(Writer(graph, storage, stats).build(producer, file));
   // One gate: the converter never emits what the runtime's loader would reject.
   std::unique_ptr<Model> loaded;
   const Status load = Model::load_buffer(file->data(), file->size(), &loaded);

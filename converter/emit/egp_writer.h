@@ -19,9 +19,15 @@ struct EmitStats {
   int deduplicated_buffers = 0;  // weight references that reused an identical buffer
 };
 
-// Fails, naming the node, if any op has no egp form, and when the runtime's loader (Model::load)
-// would reject the file: what this returns always loads.
-Status build_egp_file(const Graph& graph, const std::string& producer, std::vector<uint8_t>* file, EmitStats* stats);
+// How weight and bias buffers are stored: float32, or IEEE half (half the file; the runtime
+// widens them or computes in fp16, see SessionOptions::precision).
+enum class WeightStorage { kFloat32, kFloat16 };
+
+// Fails, naming the node, if any op has no egp form, when a weight does not fit the storage
+// (|w| > 65504 in fp16), and when the runtime's loader (Model::load) would reject the file: what
+// this returns always loads.
+Status build_egp_file(const Graph& graph, const std::string& producer, WeightStorage storage, std::vector<uint8_t>* file,
+                      EmitStats* stats);
 
 // Writes to `path`.tmp and renames, so a failure never leaves a partial `path` behind.
 Status write_file_atomically(const std::string& path, const std::vector<uint8_t>& bytes);

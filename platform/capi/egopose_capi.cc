@@ -107,6 +107,15 @@ std::string struct_error(const char* name, uint32_t got, size_t need) {
          " (its size in EGOPOSE_API_VERSION 1) is needed; use the *_init functions";
 }
 
+int32_t precision_to_c(egp::Precision p) {
+  switch (p) {
+    case egp::Precision::kFp32: return EGOPOSE_PRECISION_FP32;
+    case egp::Precision::kFp16: return EGOPOSE_PRECISION_FP16;
+    case egp::Precision::kAuto: break;
+  }
+  return EGOPOSE_PRECISION_AUTO;
+}
+
 egopose_status_t options_from_c(egopose_engine_t* e, const egopose_options_t* in, egp::EngineOptions* out) {
   egopose_options_t o;
   egopose_options_init(&o);
@@ -114,6 +123,12 @@ egopose_status_t options_from_c(egopose_engine_t* e, const egopose_options_t* in
     return fail(e, EGOPOSE_STATUS_INVALID_ARGUMENT, struct_error("egopose_options_t", in->struct_size, kVersion1Size<egopose_options_t>));
   egp::EngineOptions x;
   x.threads = o.threads;
+  switch (o.precision) {
+    case EGOPOSE_PRECISION_AUTO: x.precision = egp::Precision::kAuto; break;
+    case EGOPOSE_PRECISION_FP32: x.precision = egp::Precision::kFp32; break;
+    case EGOPOSE_PRECISION_FP16: x.precision = egp::Precision::kFp16; break;
+    default: return fail(e, EGOPOSE_STATUS_INVALID_ARGUMENT, "options: unknown precision " + std::to_string(o.precision));
+  }
   x.post.score_threshold = o.score_threshold;
   x.post.nms_iou = o.nms_iou;
   x.post.max_detections = o.max_detections;
@@ -270,6 +285,7 @@ void egopose_options_init(egopose_options_t* o) {
   o->filter_beta_translation = d.filter.beta_translation;
   o->filter_beta_rotation = d.filter.beta_rotation;
   o->filter_d_cutoff = d.filter.d_cutoff;
+  o->precision = precision_to_c(d.precision);
 }
 
 void egopose_frame_init(egopose_frame_t* f) {
@@ -353,6 +369,9 @@ egopose_status_t egopose_engine_set_options(egopose_engine_t* e, const egopose_o
     egp::EngineOptions o;
     const egopose_status_t code = options_from_c(e, options, &o);
     if (code != EGOPOSE_STATUS_OK) return code;
+    // A struct from before `precision` existed cannot mean to change it (it is fixed at create).
+    if (options->struct_size < offsetof(egopose_options_t, precision) + sizeof(int32_t))
+      o.precision = e->engine->options().precision;
     return report(e, e->engine->set_options(o));
   });
 }
@@ -380,6 +399,7 @@ egopose_status_t egopose_engine_get_options(egopose_engine_t* e, egopose_options
     o.filter_beta_translation = x.filter.beta_translation;
     o.filter_beta_rotation = x.filter.beta_rotation;
     o.filter_d_cutoff = x.filter.d_cutoff;
+    o.precision = precision_to_c(x.precision);
     if (!write_struct(o, options_out))
       return fail(e, EGOPOSE_STATUS_INVALID_ARGUMENT,
                   struct_error("egopose_options_t", options_out->struct_size, kVersion1Size<egopose_options_t>));

@@ -1,4 +1,4 @@
-// egopose bench MODEL.egp [--threads N] [--runs R] [--json] [--profile]
+// egopose bench MODEL.egp [--threads N] [--runs R] [--precision P] [--json] [--profile]
 // Load, prepare, first-run, median and min latency, peak RSS and (with --profile) time per op type.
 #include <algorithm>
 #include <chrono>
@@ -26,10 +26,12 @@ struct BenchResult {
   double load_ms = 0, prepare_ms = 0, first_ms = 0, median_ms = 0, min_ms = 0;
   size_t peak_rss = 0, arena = 0, packed = 0;
   int runs = 0, threads = 1;
+  Precision precision = Precision::kAuto;
 };
 
 void print_text(const std::string& path, const BenchResult& r, const Session& s, bool profile) {
-  std::printf("model %s: %zu ops, isa %s, %d thread(s)\n", path.c_str(), s.enabled_op_count(), isa_in_use(), r.threads);
+  std::printf("model %s: %zu ops, isa %s, %d thread(s), %s\n", path.c_str(), s.enabled_op_count(), isa_in_use(), r.threads,
+              precision_name(s.precision()));
   std::printf("load %.2f ms  prepare %.2f ms  first run %.2f ms\n", r.load_ms, r.prepare_ms, r.first_ms);
   std::printf("median %.3f ms  min %.3f ms  over %d runs\n", r.median_ms, r.min_ms, r.runs);
   std::printf("arena %.2f MB  packed weights %.2f MB  peak RSS %.2f MB\n", r.arena / 1e6, r.packed / 1e6, r.peak_rss / 1e6);
@@ -47,9 +49,9 @@ void print_text(const std::string& path, const BenchResult& r, const Session& s,
 void print_json(const BenchResult& r, const Session& s, bool profile) {
   std::printf("{\"threads\": %d, \"runs\": %d, \"load_ms\": %.3f, \"prepare_ms\": %.3f, \"first_run_ms\": %.3f, "
               "\"median_ms\": %.4f, \"min_ms\": %.4f, \"peak_rss_bytes\": %zu, \"arena_bytes\": %zu, "
-              "\"packed_weight_bytes\": %zu, \"ops\": %zu, \"isa\": \"%s\"",
+              "\"packed_weight_bytes\": %zu, \"ops\": %zu, \"isa\": \"%s\", \"precision\": \"%s\"",
               r.threads, r.runs, r.load_ms, r.prepare_ms, r.first_ms, r.median_ms, r.min_ms, r.peak_rss, r.arena,
-              r.packed, s.enabled_op_count(), isa_in_use());
+              r.packed, s.enabled_op_count(), isa_in_use(), precision_name(s.precision()));
   std::vector<OpTiming> p = s.profile();
   if (profile && !p.empty()) {
     std::printf(", \"profile_ms_per_run\": {");
@@ -62,16 +64,18 @@ void print_json(const BenchResult& r, const Session& s, bool profile) {
 }  // namespace
 
 const CommandSpec kBenchSpec = {
-    "bench", "egopose bench MODEL.egp [--threads N] [--runs R] [--json] [--profile]",
+    "bench", "egopose bench MODEL.egp [--threads N] [--runs R] [--precision P] [--json] [--profile]",
     "Loads and prepares the model, runs it on a fixed image-like input and prints load, prepare,\n"
     "first-run, minimum and median latency, the arena and peak RSS, and the kernel ISA in use\n"
     "(EGP_FORCE_ISA=scalar|avx2|avx512|neon overrides it).\n\n"
     "  --threads N   0 (default): one per available core; more than the cores are capped\n"
     "  --runs R      timed runs after the first (default 20)\n"
+    "  --precision P auto (default: fp16 where the CPU has FP16 arithmetic and the weights are fp16),\n"
+    "                fp32 or fp16 (fails on a CPU without FP16 arithmetic)\n"
     "  --json        one JSON object instead of text\n"
     "  --profile     time per op type as well\n\n"
     "Exit codes: 0 ok, 1 error (the message names the file or value), 2 wrong command line.\n",
-    {"threads", "runs"},
+    {"threads", "runs", "precision"},
     {"json", "profile"}};
 
 int bench_command(int argc, char** argv) {
@@ -80,6 +84,7 @@ int bench_command(int argc, char** argv) {
   BenchResult r;
   Status st = args.get_int("threads", 0, 0, kMaxSessionThreads, &r.threads);
   if (st.ok()) st = args.get_int("runs", 20, 1, 100000, &r.runs);
+  if (st.ok()) st = precision_option(args, &r.precision);
   if (!st.ok()) return usage_error(kBenchSpec, st.message());
   if (args.positional().size() != 1) return usage_error(kBenchSpec, "needs exactly one MODEL.egp");
 
@@ -92,6 +97,7 @@ int bench_command(int argc, char** argv) {
   SessionOptions options;
   options.threads = r.threads;
   options.profile = args.has("profile");
+  options.precision = r.precision;
   std::unique_ptr<Session> session;
   t = Clock::now();
   st = Session::create(*model, options, &session);

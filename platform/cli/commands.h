@@ -2,12 +2,18 @@
 // code; each prints its own errors to stderr.
 #pragma once
 
+#include "platform/cli/cli_args.h"
+#include "runtime/precision.h"
+
 namespace egp::cli {
 
 int run_command(int argc, char** argv);
 int bench_command(int argc, char** argv);
 int demo_command(int argc, char** argv);
 int estimate_command(int argc, char** argv);
+
+// --precision auto|fp32|fp16 of run, bench, estimate and demo (default auto); fails naming the value.
+Status precision_option(const Args& args, Precision* out);
 
 // Prints "egopose <command>: <message>" and returns 1.
 int report_failure(const char* command, const char* message);

@@ -1,4 +1,4 @@
-// egopose demo [--model-dir D] [--threads N] [--frames F] [--async] [--sequence DIR] [--overlay-dir OUT]
+// egopose demo [--model-dir D] [--threads N] [--precision P] [--frames F] [--async] [--sequence DIR] [--overlay-dir OUT]
 //
 // With --sequence DIR: the rendered synthetic sequence with ground truth in DIR (tools/demo.sh
 // makes it), errors per frame and in the summary, tracking crop on and off (demo_sequence.h).
@@ -199,12 +199,15 @@ int run_async(std::unique_ptr<PoseEngine> engine, int frames) {
 }  // namespace
 
 const CommandSpec kDemoSpec = {
-    "demo", "egopose demo [--model-dir D] [--threads N] [--frames F] [--async] [--sequence DIR] [--overlay-dir OUT]",
+    "demo", "egopose demo [--model-dir D] [--threads N] [--precision P] [--frames F] [--async] [--sequence DIR]\n"
+    "                    [--overlay-dir OUT]",
     "Runs the bundled model (models/egopose_syndrill.egp when tools/make_default_model.sh has copied it\n"
     "into the model folder, else the seeded stand-in egopose_default.egp) on a camera sequence and prints\n"
     "the pose per frame and a summary.\n\n"
     "  --model-dir D     where the bundled models are (default: the build's models folder)\n"
     "  --threads N       0 (default): one per available core\n"
+    "  --precision P     auto (default: fp16 where the CPU has FP16 arithmetic and the weights are\n"
+    "                    fp16), fp32 or fp16 (fails on a CPU without FP16 arithmetic)\n"
     "  --frames F        how many frames (default 30)\n"
     "  --async           the asynchronous engine, fed at 30 fps (the newest frame wins)\n"
     "  --sequence DIR    a rendered sequence with ground truth (tools/syndrill/make_dataset.py --split\n"
@@ -212,7 +215,7 @@ const CommandSpec kDemoSpec = {
     "  --overlay-dir OUT one PNG per frame with the crop, box, pose axes and hand drawn on it\n"
     "                    (OUT/frame_NNN.png; with --sequence OUT/tracking_on|off_NNN.png)\n\n"
     "Exit codes: 0 ok, 1 error (the message names the file or value), 2 wrong command line.\n",
-    {"model-dir", "frames", "threads", "sequence", "overlay-dir"},
+    {"model-dir", "frames", "threads", "sequence", "overlay-dir", "precision"},
     {"async"}};
 
 int demo_command(int argc, char** argv) {
@@ -221,6 +224,8 @@ int demo_command(int argc, char** argv) {
   int frames = 30, threads = 0;
   Status st = args.get_int("frames", 30, 1, 100000, &frames);
   if (st.ok()) st = args.get_int("threads", 0, 0, kMaxSessionThreads, &threads);
+  Precision precision = Precision::kAuto;
+  if (st.ok()) st = precision_option(args, &precision);
   if (!st.ok()) return usage_error(kDemoSpec, st.message());
   if (!args.positional().empty()) return usage_error(kDemoSpec, "takes no positional argument, got '" + args.positional()[0] + "'");
   const std::string overlay_dir = args.get("overlay-dir");
@@ -239,6 +244,7 @@ int demo_command(int argc, char** argv) {
 
   EngineOptions options;
   options.threads = threads;
+  options.precision = precision;
   if (args.has("sequence")) return run_truth_sequence(model_path, args.get("sequence"), options, frames, overlay_dir);
   std::unique_ptr<PoseEngine> engine;
   st = PoseEngine::create_from_file(model_path, options, &engine);
@@ -248,8 +254,9 @@ int demo_command(int argc, char** argv) {
     return 1;
   }
   const CropRect crop = engine->base_crop(kWidth, kHeight);
-  std::printf("egopose demo: %s (%dx%d input, %zu anchors), %d thread(s), %d generated %dx%d NV12 frames%s\n",
-              model_path.c_str(), engine->input_size(), engine->input_size(), engine->anchor_count(), effective_threads(threads), frames,
+  std::printf("egopose demo: %s (%dx%d input, %zu anchors), %d thread(s), %s, %d generated %dx%d NV12 frames%s\n",
+              model_path.c_str(), engine->input_size(), engine->input_size(), engine->anchor_count(), effective_threads(threads),
+              precision_name(engine->precision_in_use()), frames,
               kWidth, kHeight, args.has("async") ? ", async at 30 fps" : "");
   std::printf("camera: HoloLens 2 PV intrinsics; crop %d px (focal-matched), tracking on, consistent decoding\n", crop.size);
   if (!trained) std::printf("(seeded stand-in weights: the poses mean nothing; %s is the trained model)\n", kTrainedModel);

@@ -1,6 +1,6 @@
 // egopose estimate MODEL.egp --frame FILE [--format auto|png|jpeg|nv12|i420|bgra|bgr|rgb] [--width W
 //                  --height H] [--stride S] [--camera FILE] [--original] [--crop N] [--json]
-//                  [--threads N] [--overlay OUT.png]
+//                  [--threads N] [--precision P] [--overlay OUT.png]
 //
 // One camera frame, a PNG/JPEG image or a raw file (planes back to back, as make_frame()
 // describes), through the whole pipeline; prints the pose as text or JSON, and with --overlay
@@ -25,7 +25,7 @@ namespace {
 const CommandSpec kEstimateSpec = {
     "estimate",
     "egopose estimate MODEL.egp --frame FILE [--format F] [--width W --height H] [--stride S] [--camera FILE]\n"
-    "                [--original] [--crop N] [--json] [--threads N] [--overlay OUT.png]",
+    "                [--original] [--crop N] [--json] [--threads N] [--precision P] [--overlay OUT.png]",
     "Runs one camera frame through the whole pipeline (crop, resize, network, decoding, tracking) and\n"
     "prints the drill's pose and the hand joints.\n\n"
     "  --frame FILE     a PNG or JPEG image, or a raw frame: planes back to back (NV12: Y then UV;\n"
@@ -42,10 +42,12 @@ const CommandSpec kEstimateSpec = {
     "  --json           one JSON object: score, rotation (rad), translation (m), box (px), hand (m),\n"
     "                   crop, timing_ms, the 24-byte message in hex\n"
     "  --threads N      0 (default): one per available core\n"
+    "  --precision P    auto (default: fp16 where the CPU has FP16 arithmetic and the weights are\n"
+    "                   fp16), fp32 or fp16 (fails on a CPU without FP16 arithmetic)\n"
     "  --overlay OUT    also write the frame with the crop, box, pose axes (X red, Y green, Z blue,\n"
     "                   100 mm) and hand skeleton drawn on it, as PNG (or JPEG by the name)\n\n"
     "Exit codes: 0 ok, 1 error (the message names the file or value), 2 wrong command line.\n",
-    {"frame", "format", "width", "height", "stride", "camera", "threads", "crop", "overlay"},
+    {"frame", "format", "width", "height", "stride", "camera", "threads", "crop", "overlay", "precision"},
     {"json", "original"}};
 
 std::string num(double v) {
@@ -126,6 +128,8 @@ int estimate_command(int argc, char** argv) {
   if (st.ok()) st = args.get_int("stride", 0, 0, 4 * kMaxFrameSide, &stride);
   if (st.ok()) st = args.get_int("threads", 0, 0, kMaxSessionThreads, &threads);
   if (st.ok()) st = args.get_int("crop", 0, 0, kMaxFrameSide, &crop);
+  Precision precision = Precision::kAuto;
+  if (st.ok()) st = precision_option(args, &precision);
   if (!st.ok()) return usage_error(kEstimateSpec, st.message());
   if (args.has("overlay") && !have_pictures())
     return report_failure("estimate", "--overlay: this egopose was built without OpenCV, which draws the overlay");
@@ -154,6 +158,7 @@ int estimate_command(int argc, char** argv) {
 
   EngineOptions options;
   options.threads = threads;
+  options.precision = precision;
   options.crop_size = crop;
   options.post.mode = args.has("original") ? DecodeMode::kOriginal : DecodeMode::kConsistent;
   CameraParams camera_file;

@@ -12,18 +12,20 @@ namespace {
 void print_usage() {
   std::printf(
       "usage: egopose <command> [arguments]     (egopose <command> --help: its options; egopose --version)\n"
-      "  convert MODEL.onnx -o MODEL.egp [--dump]     ONNX export -> .egp graph (workstation)\n"
-      "  run MODEL.egp --input X.npy --output-dir D [--threads N]\n"
+      "  convert MODEL.onnx -o MODEL.egp [--precision fp32|fp16] [--dump]\n"
+      "                                               ONNX export -> .egp graph (workstation)\n"
+      "  run MODEL.egp --input X.npy --output-dir D [--threads N] [--precision P]\n"
       "                                               write D/<output>.npy for every output;\n"
       "                                               X must be finite (NaN/Inf is an error)\n"
-      "  bench MODEL.egp [--threads N] [--runs R] [--json] [--profile]\n"
+      "  bench MODEL.egp [--threads N] [--runs R] [--precision P] [--json] [--profile]\n"
       "                                               load/prepare/latency/peak RSS\n"
       "  estimate MODEL.egp --frame FILE --format nv12|i420|bgra|bgr|rgb --width W --height H\n"
-      "           [--stride S] [--camera FILE] [--original] [--crop N] [--json] [--threads N]\n"
+      "           [--stride S] [--camera FILE] [--original] [--crop N] [--json] [--threads N] [--precision P]\n"
       "                                               one camera frame -> drill pose + hand joints\n"
-      "  demo [--model-dir D] [--threads N] [--frames F] [--async] [--sequence DIR]\n"
+      "  demo [--model-dir D] [--threads N] [--precision P] [--frames F] [--async] [--sequence DIR]\n"
       "                                               the bundled model on a generated camera sequence\n"
       "  --threads N: default (0) one per available core; more than that are capped at it\n"
+      "  --precision P: auto (default: fp16 where the CPU has FP16 arithmetic and the weights are fp16), fp32, fp16\n"
       "  exit codes: 0 ok, 1 error (the message names the file or value), 2 wrong command line\n");
 }
 

@@ -58,13 +58,16 @@ int report_failure(const char* command, const char* message) {
 }
 
 const CommandSpec kRunSpec = {
-    "run", "egopose run MODEL.egp --input X.npy --output-dir D [--threads N]",
+    "run", "egopose run MODEL.egp --input X.npy --output-dir D [--threads N] [--precision P]",
     "Runs the network once on a tensor and writes every output as D/<name>.npy, in its ONNX shape\n"
     "and layout (NCHW for image-like outputs), float32.\n\n"
     "  --input X.npy      the network input: NCHW (1,3,S,S) as exported, or NHWC (1,S,S,3); ImageNet-\n"
     "                     normalised RGB. It must be finite: NaN or Inf is an error (exit 1).\n"
     "  --output-dir D     created if missing\n"
-    "  --threads N        0 (default): one per available core; more than the cores are capped\n\n"
+    "  --threads N        0 (default): one per available core; more than the cores are capped\n"
+    "  --precision P      auto (default): fp16 arithmetic where the CPU has it and the model stores\n"
+    "                     fp16 weights (convert --precision fp16), else fp32; fp32; or fp16 (fails on\n"
+    "                     a CPU without FP16 arithmetic). Inputs and outputs are float32 always.\n\n"
     "Outputs of the HMD-EgoPose network at S = 256 (N = 12276 anchors; 49104 at 512):\n"
     "  feat1..feat5       (1,64,S/8,S/8) .. (1,64,S/128,S/128)  BiFPN features P3..P7\n"
     "  regression         (1,N,4)   box deltas (ty, tx, th, tw) against the anchor\n"
@@ -74,14 +77,16 @@ const CommandSpec kRunSpec = {
     "  hand               (1,N,63)  21 joints x (x, y, z), camera frame, metres\n"
     "Anchor n = level offset + (row * W + col) * 9 + a, levels P3..P7 (docs/network.md).\n\n"
     "Exit codes: 0 ok, 1 error (the message names the file or value), 2 wrong command line.\n",
-    {"input", "output-dir", "threads"},
+    {"input", "output-dir", "threads", "precision"},
     {}};
 
 int run_command(int argc, char** argv) {
   Args args;
   if (const int code = parse_command_line(kRunSpec, argc, argv, &args); code >= 0) return code;
   int threads = 0;
+  Precision precision = Precision::kAuto;
   Status st = args.get_int("threads", 0, 0, kMaxSessionThreads, &threads);
+  if (st.ok()) st = precision_option(args, &precision);
   if (!st.ok()) return usage_error(kRunSpec, st.message());
   if (args.positional().size() != 1 || !args.has("input") || !args.has("output-dir"))
     return usage_error(kRunSpec, "needs one MODEL.egp, --input and --output-dir");
@@ -90,6 +95,7 @@ int run_command(int argc, char** argv) {
   st = Model::load_file(args.positional()[0], &model);
   SessionOptions options;
   options.threads = threads;
+  options.precision = precision;
   if (st.ok()) st = Session::create(*model, options, &session);
   if (st.ok()) st = load_input(args.get("input"), session->input());
   if (st.ok()) st = session->run();
@@ -101,7 +107,7 @@ int run_command(int argc, char** argv) {
   }
   for (size_t i = 0; st.ok() && i < session->output_count(); ++i) st = save_output(dir, session->output(i));
   if (!st.ok()) return report_failure("run", st.to_string().c_str());
-  std::printf("wrote %zu outputs to %s\n", session->output_count(), dir.c_str());
+  std::printf("wrote %zu outputs to %s (%s)\n", session->output_count(), dir.c_str(), precision_name(session->precision()));
   return 0;
 }
 

@@ -44,6 +44,8 @@ Status check_engine_options(const EngineOptions& o) {
   if (o.threads < 0 || o.threads > kMaxSessionThreads)
     return invalid_argument("threads must be 0 (one per available core) or 1.." + std::to_string(kMaxSessionThreads) +
                             ", got " + std::to_string(o.threads));
+  if (o.precision != Precision::kAuto && o.precision != Precision::kFp32 && o.precision != Precision::kFp16)
+    return invalid_argument("precision must be auto, fp32 or fp16, got " + std::to_string(static_cast<int>(o.precision)));
   EGP_RETURN_IF_ERROR(check_post_options(o.post));
   if (o.crop_size < 0 || o.crop_size > kMaxFrameSide)
     return invalid_argument("crop size must be 0 (automatic) or 1.." + std::to_string(kMaxFrameSide) + ", got " +
@@ -86,6 +88,7 @@ Status PoseEngine::create(std::unique_ptr<Model> model, const EngineOptions& opt
   e->model_ = std::move(model);
   SessionOptions so;
   so.threads = options.threads;
+  so.precision = options.precision;
   so.outputs.assign(kPoseHeadNames, kPoseHeadNames + kPoseHeadCount);
   EGP_RETURN_IF_ERROR(Session::create(*e->model_, so, &e->session_));
 
@@ -129,6 +132,9 @@ Status PoseEngine::set_options(const EngineOptions& options) {
   if (options.threads != options_.threads)
     return invalid_argument("threads is fixed when the engine is created (" + std::to_string(options_.threads) +
                             "), got " + std::to_string(options.threads));
+  if (options.precision != options_.precision)
+    return invalid_argument(std::string("precision is fixed when the engine is created (") +
+                            precision_name(options_.precision) + "), got " + precision_name(options.precision));
   EGP_RETURN_IF_ERROR(decoder_->set_options(options.post));
   detections_.reserve(static_cast<size_t>(options.post.max_detections));
   const bool filter_changed = options.filter.enabled != options_.filter.enabled ||

@@ -28,6 +28,7 @@ namespace egp {
 
 struct EngineOptions {
   int threads = 0;           // session threads, 0 = one per available core; fixed at create
+  Precision precision = Precision::kAuto;  // session arithmetic (runtime/precision.h); fixed at create
   PostOptions post;          // threshold, NMS, decode mode
   int crop_size = 0;         // square crop side in frame pixels; 0 = automatic (see base_crop)
   TrackingOptions tracking;  // crop follows the drill (on by default)
@@ -65,6 +66,8 @@ class PoseEngine {
   CameraIntrinsics camera_for(int width, int height) const;
 
   int input_size() const { return input_size_; }
+  // What the session computes in (EngineOptions::precision resolved): kFp32 or kFp16.
+  Precision precision_in_use() const { return session_->precision(); }
   size_t anchor_count() const { return decoder_->anchors().count; }
   // The crop without tracking: options.crop_size, or automatically the focal-matched side
   // (kConsistent: S·f/f_train, 367 px for the HL2 PV camera at S = 256) or S (kOriginal, the

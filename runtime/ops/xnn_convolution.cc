@@ -1,6 +1,9 @@
 #include "runtime/ops/xnn_convolution.h"
 
 #include <limits>
+#include <vector>
+
+#include "runtime/format/half_float.h"
 
 namespace egp {
 namespace {
@@ -20,6 +23,17 @@ class XnnConvolutionOp final : public PreparedOp {
   ActivationPass activation_;
 };
 
+// XNNPACK's f32 operators read fp32 weights: a FLOAT32 buffer is passed as mapped; a FLOAT16
+// one is widened into `scratch`, which only has to live until the operator has packed it.
+const float* float_weights(const Model& model, int buffer, std::vector<float>* scratch) {
+  if (buffer < 0) return nullptr;
+  if (model.buffer_dtype(buffer) == fb::DataType::FLOAT32) return model.buffer_floats(buffer);
+  const uint8_t* halves = model.buffer_data(buffer);
+  scratch->resize(model.buffer_elements(buffer));
+  for (size_t i = 0; i < scratch->size(); ++i) (*scratch)[i] = half_bits_to_float(load_half_le(halves + 2 * i));
+  return scratch->data();
+}
+
 }  // namespace
 
 Status xnn_check(xnn_status status, const OpContext& ctx, const char* call) {
@@ -35,14 +49,16 @@ Status create_xnn_convolution(const OpContext& ctx, const ConvolutionSpec& s, st
   const float inf = std::numeric_limits<float>::infinity();
   const float out_min = s.activation == fb::Activation::RELU ? 0.0f : -inf;
   ctx.model->prefetch_buffer(s.weights);
+  std::vector<float> widened_weights, widened_bias;
+  const float* weights = float_weights(*ctx.model, s.weights, &widened_weights);
+  const float* bias = float_weights(*ctx.model, s.bias, &widened_bias);
   xnn_operator_t op = nullptr;
   EGP_RETURN_IF_ERROR(xnn_check(
       xnn_create_convolution2d_nhwc_f32(
           static_cast<uint32_t>(s.pad_top), static_cast<uint32_t>(s.pad_right), static_cast<uint32_t>(s.pad_bottom),
           static_cast<uint32_t>(s.pad_left), static_cast<uint32_t>(s.kernel_h), static_cast<uint32_t>(s.kernel_w),
           static_cast<uint32_t>(s.stride_h), static_cast<uint32_t>(s.stride_w), 1, 1, static_cast<uint32_t>(groups),
-          cin / groups, cout / groups, cin, cout, ctx.model->buffer_floats(s.weights),
-          s.bias >= 0 ? ctx.model->buffer_floats(s.bias) : nullptr, out_min, inf,
+          cin / groups, cout / groups, cin, cout, weights, bias, out_min, inf,
           kXnnOperatorFlags | (s.depthwise ? XNN_FLAG_DEPTHWISE_CONVOLUTION : 0), &op),
       ctx, "xnn_create_convolution2d_nhwc_f32"));
   XnnOperator owned(op);

@@ -33,3 +33,8 @@ egp_add_cli_test(NAME cli_convert_kernel_zero EXIT 1 SECONDS 10
   COMMAND convert ${EGP_PASS_MODELS_DIR}/conv_kernel_zero.onnx -o ${CMAKE_CURRENT_BINARY_DIR}/never.egp
   MATCH "conv_kernel_zero.onnx: the converted graph fails the runtime's load checks, nothing written: .*kernel 0x0")
 egp_add_cli_test(NAME cli_convert_usage EXIT 2 COMMAND convert MATCH "no model given")
+egp_add_cli_test(NAME cli_convert_precision_usage EXIT 2 COMMAND convert model.onnx --precision fp8
+  MATCH "--precision must be fp32 or fp16, got 'fp8'")
+egp_add_cli_test(NAME cli_convert_fp16 EXIT 0 SECONDS 30
+  COMMAND convert ${EGP_PASS_MODELS_DIR}/conv_swish_op9.onnx --precision fp16 -o ${CMAKE_CURRENT_BINARY_DIR}/conv_swish_fp16.egp
+  MATCH "fp16 weights [0-9,]+ in [0-9]+ buffers")

@@ -2,12 +2,14 @@
 // onnx_shape, views), buffer alignment and deduplication, and the atomic write.
 #include <doctest/doctest.h>
 
+#include <cstring>
 #include <filesystem>
 #include <set>
 
 #include "converter/converter.h"
 #include "runtime/format/egp_generated.h"
 #include "runtime/format/file_header.h"
+#include "runtime/format/half_float.h"
 #include "tests/converter/converter_test_util.h"
 
 namespace egp::test {
@@ -15,9 +17,11 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::vector<uint8_t> convert_to_bytes(const std::string& path, ConvertReport* report) {
+std::vector<uint8_t> convert_to_bytes(const std::string& path, ConvertReport* report,
+                                      WeightPrecision precision = WeightPrecision::kFp32) {
   ConvertOptions options;
   options.input_path = path;
+  options.precision = precision;
   std::vector<uint8_t> bytes;
   const Status s = convert_onnx_to_bytes(options, &bytes, report);
   INFO(s.to_string());
@@ -111,6 +115,46 @@ TEST_CASE("emit: weights shared by the levels are stored once") {
   CHECK(distinct.size() == 2);  // box and class depthwise, shared by both levels
   CHECK(report.deduplicated_buffers > 0);
   CHECK(report.buffer_count == static_cast<int>(model->buffers()->size()));
+}
+
+TEST_CASE("emit: --precision fp16 stores every buffer as halves of the fp32 values, in half the bytes") {
+  ConvertReport r32, r16;
+  const std::vector<uint8_t> f32 = convert_to_bytes(pass_model("tiny_head_op9"), &r32);
+  const std::vector<uint8_t> f16 = convert_to_bytes(pass_model("tiny_head_op9"), &r16, WeightPrecision::kFp16);
+  CHECK(r16.precision == WeightPrecision::kFp16);
+  FileHeader h32, h16;
+  REQUIRE(decode_file_header(f32.data(), f32.size(), &h32));
+  REQUIRE(decode_file_header(f16.data(), f16.size(), &h16));
+  CHECK(h16.schema_version == kSchemaVersionHalfWeights);
+  const fb::Model* m32 = fb::GetModel(f32.data() + h32.graph_offset);
+  const fb::Model* m16 = fb::GetModel(f16.data() + h16.graph_offset);
+  CHECK(m16->schema_version() == kSchemaVersionHalfWeights);
+  // The same ops and buffers (deduplication sees the same repeats), each element the rounded half.
+  REQUIRE(m16->buffers()->size() == m32->buffers()->size());
+  CHECK(r16.deduplicated_buffers == r32.deduplicated_buffers);
+  size_t elements = 0, payload16 = 0, payload32 = 0;
+  for (uint32_t i = 0; i < m16->buffers()->size(); ++i) {
+    const fb::Buffer* b16 = m16->buffers()->Get(i);
+    const fb::Buffer* b32 = m32->buffers()->Get(i);
+    CHECK(b16->dtype() == fb::DataType::FLOAT16);
+    REQUIRE(b16->size() * 2 == b32->size());
+    payload16 += b16->size();
+    payload32 += b32->size();
+    const uint8_t* p16 = f16.data() + h16.weights_offset + b16->offset();
+    const uint8_t* p32 = f32.data() + h32.weights_offset + b32->offset();
+    for (uint64_t k = 0; k < b16->size() / 2; ++k, ++elements) {
+      float v;
+      std::memcpy(&v, p32 + 4 * k, 4);
+      if (load_half_le(p16 + 2 * k) != float_to_half_bits(v)) {
+        FAIL_CHECK("buffer " << i << " element " << k << ": " << v);
+        break;
+      }
+    }
+  }
+  CHECK(elements > 1000);
+  CHECK(payload16 * 2 == payload32);
+  CHECK(r16.weights_bytes < r32.weights_bytes * 0.6);
+  CHECK(r16.egp_file_bytes < r32.egp_file_bytes);
 }
 
 TEST_CASE("emit: the file is written through a .tmp and renamed") {

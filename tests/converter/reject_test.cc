@@ -158,7 +158,9 @@ TEST_CASE("reject: corrupted models never crash the converter") {
     if (s.ok()) s = convert::run_pipeline(graph, convert::default_pipeline());
     std::vector<uint8_t> egp;
     convert::EmitStats stats;
-    if (s.ok()) s = convert::build_egp_file(graph, "fuzz", &egp, &stats);
+    // Both weight storages: every other round writes fp16.
+    const convert::WeightStorage storage = round % 2 ? convert::WeightStorage::kFloat16 : convert::WeightStorage::kFloat32;
+    if (s.ok()) s = convert::build_egp_file(graph, "fuzz", storage, &egp, &stats);
     if (s.ok()) {
       // A corrupted model that still converts must give a file the runtime accepts.
       std::unique_ptr<Model> loaded;

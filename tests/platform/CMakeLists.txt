@@ -157,7 +157,19 @@ egp_add_cli_test(NAME cli_estimate_unnamed_output EXIT 1 SECONDS 5 FIXTURES plat
 egp_add_cli_test(NAME cli_bench_forced_isa EXIT 0 FIXTURES platform_inputs ENVIRONMENT EGP_FORCE_ISA=scalar
   COMMAND bench ${I}/pose_test_graph.egp --runs 2 MATCH "ops, isa scalar, [0-9]+ thread")
 egp_add_cli_test(NAME cli_bench_json_without_profile EXIT 0 FIXTURES platform_inputs ENVIRONMENT EGP_FORCE_ISA=scalar
-  COMMAND bench ${I}/pose_test_graph.egp --runs 2 --json MATCH "\"isa\": \"scalar\"}")
+  COMMAND bench ${I}/pose_test_graph.egp --runs 2 --json MATCH "\"isa\": \"scalar\", \"precision\": \"fp32\"}")
+# --precision: a wrong value is a usage error; fp16 arithmetic on a CPU without it (this x86-64
+# host) is a clear failure, fp32 runs (auto is fp32 for a file with fp32 weights everywhere).
+egp_add_cli_test(NAME cli_bench_precision_usage EXIT 2 COMMAND bench model.egp --precision half
+  MATCH "--precision must be auto, fp32 or fp16, got 'half'")
+egp_add_cli_test(NAME cli_bench_precision_fp32 EXIT 0 FIXTURES platform_inputs
+  COMMAND bench ${I}/pose_test_graph.egp --runs 2 --precision fp32 MATCH "thread\\(s\\), fp32")
+if(NOT CMAKE_CROSSCOMPILING AND CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
+  egp_add_cli_test(NAME cli_run_precision_fp16_unsupported EXIT 1 FIXTURES platform_inputs
+    COMMAND run ${I}/pose_test_graph.egp --input ${I}/missing.npy --output-dir ${CMAKE_CURRENT_BINARY_DIR}/never
+            --precision fp16
+    MATCH "precision fp16: this CPU has no FP16 arithmetic")
+endif()
 egp_add_cli_test(NAME cli_bench_json_profile EXIT 0 FIXTURES platform_inputs
   COMMAND bench ${I}/pose_test_graph.egp --runs 2 --json --profile
   MATCH "\"profile_ms_per_run\": {\"[A-Za-z0-9]+\": (0\\.0*[1-9]|[1-9])")

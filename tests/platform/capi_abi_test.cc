@@ -91,6 +91,48 @@ TEST_CASE("c abi: the version-1 sizes are accepted and anything smaller is rejec
   CHECK(egopose_engine_stats(engine.e, &stats) == EGOPOSE_STATUS_INVALID_ARGUMENT);
 }
 
+TEST_CASE("c abi: precision (appended after version 1) defaults to auto, round-trips and is checked") {
+  egopose_options_t options;
+  egopose_options_init(&options);
+  CHECK(options.precision == EGOPOSE_PRECISION_AUTO);
+  options.threads = 1;
+  options.precision = EGOPOSE_PRECISION_FP32;
+  {
+    Engine engine;
+    create(&engine, &options);
+    egopose_options_t got;
+    egopose_options_init(&got);
+    REQUIRE(egopose_engine_get_options(engine.e, &got) == EGOPOSE_STATUS_OK);
+    CHECK(got.precision == EGOPOSE_PRECISION_FP32);
+    // Fixed at create, like threads.
+    got.precision = EGOPOSE_PRECISION_AUTO;
+    CHECK(egopose_engine_set_options(engine.e, &got) == EGOPOSE_STATUS_INVALID_ARGUMENT);
+    CHECK(std::string(egopose_engine_last_error(engine.e)).find("precision is fixed") != std::string::npos);
+  }
+  // A version-1 caller's struct ends before the field: the library uses the default, whatever
+  // lies behind the caller's struct.
+  Grown<egopose_options_t> v1;
+  std::memset(&v1, 0x7F, sizeof v1);
+  egopose_options_init(&v1.v);
+  v1.v.threads = 1;
+  v1.v.precision = 0x7F7F7F7F;
+  v1.v.struct_size = static_cast<uint32_t>(offsetof(egopose_options_t, filter_d_cutoff) + sizeof(double));
+  {
+    Engine engine;
+    create(&engine, &v1.v);
+    egopose_options_t got;
+    egopose_options_init(&got);
+    REQUIRE(egopose_engine_get_options(engine.e, &got) == EGOPOSE_STATUS_OK);
+    CHECK(got.precision == EGOPOSE_PRECISION_AUTO);
+  }
+  options.precision = 3;
+  const std::vector<uint8_t> file = egp::test::pose_test_graph();
+  egopose_engine_t* engine = nullptr;
+  CHECK(egopose_engine_create_from_buffer(file.data(), file.size(), &options, &engine) == EGOPOSE_STATUS_INVALID_ARGUMENT);
+  CHECK(engine == nullptr);
+  CHECK(std::string(egopose_thread_last_error()).find("unknown precision 3") != std::string::npos);
+}
+
 TEST_CASE("c abi: set_camera refuses absurd intrinsics, naming the value") {
   Engine engine;
   create(&engine);

@@ -1,5 +1,8 @@
 // The whole network: every converted export, run by the runtime at 1 and 2 threads, matches the
 // PyTorch outputs of the same seeded model: max|err| <= 1e-4 * max(1, max|ref|) per output.
+// fp16 files (convert --precision fp16) and fp16 sessions are held to a bound relative to the
+// output's own scale instead: EGP_PARITY_TOLERANCE=t means max|err| <= t * max|ref|, and
+// EGP_PARITY_PRECISION=auto|fp32|fp16 is the session precision (default auto).
 #include <doctest/doctest.h>
 
 #include <cmath>
@@ -26,8 +29,14 @@ std::string env_or_empty(const char* name) {
 }
 
 struct Comparison {
-  double max_err = 0, limit = 0;
+  double max_err = 0, max_ref = 0, limit = 0;
 };
+
+// 0 = the fp32 bound; else the relative tolerance of EGP_PARITY_TOLERANCE.
+double relative_tolerance() {
+  const std::string t = env_or_empty("EGP_PARITY_TOLERANCE");
+  return t.empty() ? 0.0 : std::atof(t.c_str());
+}
 
 Comparison compare(const TensorView& out, const NpyArray& ref) {
   std::vector<float> got(out.data, out.data + out.elements);
@@ -42,7 +51,9 @@ Comparison compare(const TensorView& out, const NpyArray& ref) {
     const double e = std::fabs(static_cast<double>(got[i]) - ref.data[i]);
     c.max_err = std::isnan(e) ? INFINITY : std::max(c.max_err, e);
   }
-  c.limit = 1e-4 * std::max(1.0, max_ref);
+  c.max_ref = max_ref;
+  const double relative = relative_tolerance();
+  c.limit = relative > 0 ? relative * max_ref : 1e-4 * std::max(1.0, max_ref);
   return c;
 }
 
@@ -57,9 +68,14 @@ void check_variant(const fs::path& egp, const fs::path& models_dir) {
   REQUIRE_MESSAGE(st.ok(), st.to_string());
   st = read_npz((models_dir / (base + ".reference.npz")).string(), &ref);
   REQUIRE_MESSAGE(st.ok(), st.to_string());
+  Precision precision = Precision::kAuto;
+  const std::string precision_env = env_or_empty("EGP_PARITY_PRECISION");
+  REQUIRE_MESSAGE((precision_env.empty() || parse_precision(precision_env, &precision)),
+                  "EGP_PARITY_PRECISION must be auto, fp32 or fp16, got " << precision_env);
   for (int threads : {1, 2}) {
     SessionOptions options;
     options.threads = threads;
+    options.precision = precision;
     std::unique_ptr<Session> session;
     st = Session::create(*model, options, &session);
     REQUIRE_MESSAGE(st.ok(), st.to_string());
@@ -76,7 +92,9 @@ void check_variant(const fs::path& egp, const fs::path& models_dir) {
       REQUIRE_MESSAGE(it != ref.end(), "reference lacks output " << out.name);
       REQUIRE(it->second.shape == out.onnx_shape);
       const Comparison c = compare(out, it->second);
-      MESSAGE(base << " threads " << threads << " " << out.name << ": max|err| " << c.max_err << " (limit " << c.limit << ")");
+      MESSAGE(base << " threads " << threads << " " << std::string(precision_name(session->precision())) << " " << out.name
+                   << ": max|err| " << c.max_err << " = " << c.max_err / std::max(c.max_ref, 1e-30) << " of max|ref| "
+                   << c.max_ref << " (limit " << c.limit << ")");
       CHECK_MESSAGE(c.max_err <= c.limit, base << " threads " << threads << " output " << out.name << ": max|err| "
                                                << c.max_err << " exceeds " << c.limit);
     }

@@ -28,18 +28,38 @@ int EgpBuilder::add_buffer(const std::vector<float>& values) {
   return static_cast<int>(buffers_.size()) - 1;
 }
 
+int EgpBuilder::add_half_buffer(const std::vector<uint16_t>& halves) {
+  std::vector<uint8_t> bytes;
+  for (uint16_t h : halves) {
+    bytes.push_back(static_cast<uint8_t>(h));
+    bytes.push_back(static_cast<uint8_t>(h >> 8));
+  }
+  return add_raw_buffer(bytes, fb::DataType::FLOAT16);
+}
+
+int EgpBuilder::add_raw_buffer(const std::vector<uint8_t>& bytes, fb::DataType dtype) {
+  weights_.resize((weights_.size() + kWeightsAlignment - 1) / kWeightsAlignment * kWeightsAlignment);
+  const uint64_t offset = weights_.size();
+  weights_.insert(weights_.end(), bytes.begin(), bytes.end());
+  buffers_.push_back(fb::CreateBuffer(fbb_, offset, bytes.size(), dtype));
+  return static_cast<int>(buffers_.size()) - 1;
+}
+
 void EgpBuilder::add_op(fb::OpParams type, flatbuffers::Offset<void> params, const std::vector<int32_t>& inputs,
                         const std::vector<int32_t>& outputs, const std::string& name) {
   ops_.push_back(fb::CreateOp(fbb_, type, params, fbb_.CreateVector(inputs), fbb_.CreateVector(outputs),
                               fbb_.CreateString(name)));
 }
 
-std::vector<uint8_t> EgpBuilder::finish(const std::vector<int32_t>& inputs, const std::vector<int32_t>& outputs) {
-  auto model = fb::CreateModel(fbb_, kSchemaVersion, fbb_.CreateString("egp_builder"), fbb_.CreateVector(tensors_),
+std::vector<uint8_t> EgpBuilder::finish(const std::vector<int32_t>& inputs, const std::vector<int32_t>& outputs,
+                                        uint32_t schema_version) {
+  if (schema_version == 0) schema_version = kSchemaVersion;
+  auto model = fb::CreateModel(fbb_, schema_version, fbb_.CreateString("egp_builder"), fbb_.CreateVector(tensors_),
                                fbb_.CreateVector(buffers_), fbb_.CreateVector(ops_), fbb_.CreateVector(inputs),
                                fbb_.CreateVector(outputs));
   fb::FinishModelBuffer(fbb_, model);
   FileHeader h;
+  h.schema_version = schema_version;
   h.graph_offset = kFileHeaderSize;
   h.graph_size = fbb_.GetSize();
   h.weights_offset = (h.graph_offset + h.graph_size + kWeightsAlignment - 1) / kWeightsAlignment * kWeightsAlignment;

@@ -19,10 +19,16 @@ class EgpBuilder {
   // A tensor whose optional name field is absent (not an empty string).
   int add_unnamed_tensor(const std::vector<int32_t>& shape);
   int add_buffer(const std::vector<float>& values);
+  // A FLOAT16 buffer of these raw half bits (little-endian in the file).
+  int add_half_buffer(const std::vector<uint16_t>& halves);
+  // Any bytes with any dtype, for files the loader must reject.
+  int add_raw_buffer(const std::vector<uint8_t>& bytes, fb::DataType dtype);
   // params: an offset made with fb::CreateConv2D(fbb(), ...) etc.
   void add_op(fb::OpParams type, flatbuffers::Offset<void> params, const std::vector<int32_t>& inputs,
               const std::vector<int32_t>& outputs, const std::string& name);
-  std::vector<uint8_t> finish(const std::vector<int32_t>& inputs, const std::vector<int32_t>& outputs);
+  // schema_version 0 = the newest this runtime reads (kSchemaVersion).
+  std::vector<uint8_t> finish(const std::vector<int32_t>& inputs, const std::vector<int32_t>& outputs,
+                              uint32_t schema_version = 0);
 
  private:
   flatbuffers::FlatBufferBuilder fbb_;

@@ -89,7 +89,9 @@ static class EgoPoseTest
         const int W = 896, H = 504;
         var nv12 = SyntheticNv12(W, H);
         var options = Engine.DefaultOptions();
+        Check(options.Precision == (int)Precision.Auto, "precision defaults to auto");
         options.Threads = 2;
+        options.Precision = (int)Precision.Fp32;
         using (var engine = Engine.FromBuffer(File.ReadAllBytes(model), options))
         {
             Check(engine.InputSize == 256, "input size 256");
@@ -125,6 +127,9 @@ static class EgoPoseTest
         }
         Throws(() => Engine.FromFile("/nonexistent/egopose.egp"), Status.IoError, "/nonexistent/egopose.egp", "a missing model file");
         Throws(() => Engine.FromBuffer(new byte[64]), Status.InvalidModel, "", "a model buffer of zeros");
+        var bad = Engine.DefaultOptions();
+        bad.Precision = 7;
+        Throws(() => Engine.FromBuffer(File.ReadAllBytes(model), bad), Status.InvalidArgument, "precision", "an unknown precision");
 
         Console.WriteLine("csharp: " + checks_ + " checks, " + failures_ + " failed");
         return failures_;
