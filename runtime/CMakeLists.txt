@@ -29,6 +29,7 @@ add_library(egp_runtime STATIC
   session.cc
   precision.cc
   core_count.cc
+  thread_choice.cc
   ops/prepared_op.cc
   ops/op_factories.cc
   ops/activation_pass.cc
