@@ -44,8 +44,11 @@ foreach(op IN LISTS EGP_KERNEL_OPS)
       set_source_files_properties(${op}/${op}_avx512.cc PROPERTIES COMPILE_OPTIONS "-mavx512f;-mavx2;-mfma")
     endif()
   elseif(EGP_KERNELS_ARCH STREQUAL "aarch64")
-    # Advanced SIMD is baseline on aarch64: no flags.
-    target_sources(egp_kernels PRIVATE ${op}/${op}_neon.cc)
+    # Advanced SIMD is baseline on aarch64: no flags. The fp16 twins use the ARMv8.2 FP16
+    # arithmetic instructions: only those files get them, and they only run where
+    # fp16_arithmetic_available() (kernel_table.cc picks them at run time).
+    target_sources(egp_kernels PRIVATE ${op}/${op}_neon.cc ${op}/${op}_f16_neon.cc)
+    set_source_files_properties(${op}/${op}_f16_neon.cc PROPERTIES COMPILE_OPTIONS "-march=armv8.2-a+fp16")
   endif()
 endforeach()
 

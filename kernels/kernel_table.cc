@@ -25,6 +25,19 @@ constexpr KernelTable kNeonTable = EGP_KERNEL_TABLE(Isa::kNeon, "neon", neon, sc
 
 #undef EGP_KERNEL_TABLE
 
+#define EGP_HALF_KERNEL_TABLE(name_string, suffix)                                                            \
+  HalfKernelTable {                                                                                           \
+    name_string, swish_##suffix, sigmoid_##suffix, add_##suffix, channel_scale_##suffix,                      \
+        global_avg_pool_##suffix, maxpool2d_zero_##suffix, upsample2x_nearest_##suffix, weighted_sum_##suffix \
+  }
+
+constexpr HalfKernelTable kHalfRefTable = EGP_HALF_KERNEL_TABLE("ref", f16_ref);
+#if EGP_KERNELS_NEON
+constexpr HalfKernelTable kHalfNeonTable = EGP_HALF_KERNEL_TABLE("neon_f16", f16_neon);
+#endif
+
+#undef EGP_HALF_KERNEL_TABLE
+
 }  // namespace
 
 const KernelTable& kernel_table(Isa isa) {
@@ -48,6 +61,15 @@ const KernelTable& kernel_table(Isa isa) {
 }
 
 const KernelTable& reference_kernel_table() { return kRefTable; }
+
+const HalfKernelTable& half_reference_kernel_table() { return kHalfRefTable; }
+
+const HalfKernelTable& best_half_kernel_table() {
+#if EGP_KERNELS_NEON
+  if (fp16_arithmetic_available()) return kHalfNeonTable;
+#endif
+  return kHalfRefTable;
+}
 
 const KernelTable& best_kernel_table() {
   static const KernelTable& table = []() -> const KernelTable& {

@@ -29,6 +29,24 @@ struct KernelTable {
   StridedCopyFn strided_copy;
 };
 
+// The fp16 twins (IEEE half storage, uint16_t): the kernels an fp16 session runs.
+struct HalfKernelTable {
+  const char* name;  // "ref" (fp32/double arithmetic on half storage, any CPU) or "neon_f16"
+  SwishF16Fn swish;
+  SigmoidF16Fn sigmoid;
+  AddF16Fn add;
+  ChannelScaleF16Fn channel_scale;
+  GlobalAvgPoolF16Fn global_avg_pool;
+  MaxPool2dZeroF16Fn maxpool2d_zero;
+  Upsample2xNearestF16Fn upsample2x_nearest;
+  WeightedSumF16Fn weighted_sum;
+};
+
+// The *_f16_ref twins.
+const HalfKernelTable& half_reference_kernel_table();
+// The ARMv8.2 FP16 NEON twins where fp16_arithmetic_available(), else the references.
+const HalfKernelTable& best_half_kernel_table();
+
 // The table for `isa` if isa_available(isa); otherwise the scalar table (check `.isa`), so the
 // result is always safe to call.
 const KernelTable& kernel_table(Isa isa);

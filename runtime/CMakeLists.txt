@@ -28,6 +28,7 @@ add_library(egp_runtime STATIC
   xnnpack_setup.cc
   session.cc
   precision.cc
+  half_boundary.cc
   core_count.cc
   thread_choice.cc
   ops/prepared_op.cc

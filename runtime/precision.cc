@@ -4,10 +4,6 @@
 
 namespace egp {
 
-// The fp16 operator paths are not built yet: every session computes in fp32 (fp16 weights are
-// widened at prepare).
-constexpr bool kFp16PathsBuilt = false;
-
 const char* precision_name(Precision p) {
   switch (p) {
     case Precision::kAuto: return "auto";
@@ -27,7 +23,19 @@ bool parse_precision(const std::string& name, Precision* out) {
   return false;
 }
 
-bool fp16_arithmetic_supported() { return kFp16PathsBuilt && kernels::fp16_arithmetic_available(); }
+namespace {
+
+// Every op type has an fp16 path but Copy (the converter's general data movement): an explicit
+// fp16 session of such a graph fails at prepare, naming the op.
+bool graph_runs_in_fp16(const Model& model) {
+  for (const fb::Op* op : *model.graph().ops())
+    if (op->params_type() == fb::OpParams::Copy) return false;
+  return true;
+}
+
+}  // namespace
+
+bool fp16_arithmetic_supported() { return kernels::fp16_arithmetic_available(); }
 
 Status resolve_precision(Precision requested, const Model& model, Precision* out) {
   switch (requested) {
@@ -35,14 +43,12 @@ Status resolve_precision(Precision requested, const Model& model, Precision* out
       *out = Precision::kFp32;
       return Status();
     case Precision::kAuto:
-      *out = fp16_arithmetic_supported() && model.has_half_weights() ? Precision::kFp16 : Precision::kFp32;
+      *out = fp16_arithmetic_supported() && model.has_half_weights() && graph_runs_in_fp16(model) ? Precision::kFp16
+                                                                                                    : Precision::kFp32;
       return Status();
     case Precision::kFp16:
       if (!fp16_arithmetic_supported())
-        return unsupported(std::string("precision fp16: ") +
-                           (kernels::fp16_arithmetic_available() ? "this build has no fp16 operator paths"
-                                                                 : "this CPU has no FP16 arithmetic (ARMv8.2 FEAT_FP16)") +
-                           "; use auto or fp32");
+        return unsupported("precision fp16: this CPU has no FP16 arithmetic (ARMv8.2 FEAT_FP16); use auto or fp32");
       *out = Precision::kFp16;
       return Status();
   }

@@ -11,7 +11,8 @@
 namespace egp {
 
 enum class Precision {
-  kAuto,  // fp16 where the CPU has FP16 arithmetic and the model stores fp16 weights, else fp32
+  kAuto,  // fp16 where the CPU has FP16 arithmetic, the model stores fp16 weights and every op
+          // has an fp16 path (all but Copy), else fp32
   kFp32,  // fp32 arithmetic; fp16 weights are widened to fp32 at prepare
   kFp16,  // fp16 arithmetic; fails on a CPU (or build) without it
 };
@@ -20,8 +21,7 @@ enum class Precision {
 const char* precision_name(Precision p);
 bool parse_precision(const std::string& name, Precision* out);
 
-// True when sessions can compute in fp16 here: the CPU has FP16 arithmetic (ARMv8.2 FEAT_FP16)
-// and this build has the fp16 paths.
+// True when sessions can compute in fp16 here: the CPU has FP16 arithmetic (ARMv8.2 FEAT_FP16).
 bool fp16_arithmetic_supported();
 
 // What a session of `model` runs in for `requested`: kFp32 or kFp16 (never kAuto). kFp16 on a

@@ -9,6 +9,7 @@
 #include "kernels/kernel_table.h"
 #include "runtime/arena_plan.h"
 #include "runtime/core_count.h"
+#include "runtime/half_boundary.h"
 #include "runtime/op_cost.h"
 #include "runtime/page_memory.h"
 #include "runtime/ops/op_factories.h"
@@ -73,6 +74,7 @@ int effective_threads(int requested) {
 
 Session::~Session() {
   ops_.clear();  // operators first: they reference the arena and the pool
+  half_boundary_.reset();
   for (pthreadpool_t pool : pools_)
     if (pool) pthreadpool_destroy(pool);
   free_pages(arena_, arena_bytes_);
@@ -117,12 +119,19 @@ Status Session::create(const Model& model, const SessionOptions& options, std::u
   std::vector<float*> tensor_data(g.tensors()->size(), nullptr);
   for (size_t t = 0; t < tensor_data.size(); ++t)
     if (plan.tensor_offset[t] >= 0) tensor_data[t] = reinterpret_cast<float*>(reinterpret_cast<char*>(s->arena_) + plan.tensor_offset[t]);
+  std::vector<float*> io_data = tensor_data;  // the fp32 input and output, whatever the precision
+  if (precision == Precision::kFp16) {
+    s->half_boundary_ = std::make_unique<HalfBoundary>();
+    EGP_RETURN_IF_ERROR(s->half_boundary_->prepare(g, &tensor_data, &io_data, creation_pool));
+  }
 
   const size_t xnn_bytes_before = xnnpack_memory_stats().live_bytes;
   const kernels::KernelTable& kernel_table = kernels::best_kernel_table();
   for (uint32_t i = 0; i < g.ops()->size(); ++i) {
     if (!plan.op_enabled[i]) continue;
     OpContext ctx{&model, g.ops()->Get(i), tensor_data.data(), creation_pool, &kernel_table};
+    ctx.half = precision == Precision::kFp16;
+    ctx.half_kernels = &kernels::best_half_kernel_table();
     std::unique_ptr<PreparedOp> op;
     EGP_RETURN_IF_ERROR(create_prepared_op(ctx, &op));
     s->ops_.push_back(std::move(op));
@@ -133,9 +142,9 @@ Status Session::create(const Model& model, const SessionOptions& options, std::u
   s->op_ms_.assign(s->ops_.size(), 0.0);
 
   const int32_t in = g.inputs()->Get(0);
-  s->input_ = make_view(model.tensor(in), tensor_data[static_cast<size_t>(in)]);
+  s->input_ = make_view(model.tensor(in), io_data[static_cast<size_t>(in)]);
   for (int32_t t : *g.outputs()) {
-    TensorView v = make_view(model.tensor(t), tensor_data[static_cast<size_t>(t)]);
+    TensorView v = make_view(model.tensor(t), io_data[static_cast<size_t>(t)]);
     s->outputs_.push_back(std::move(v));
   }
   *out = std::move(s);
@@ -161,12 +170,14 @@ Status Session::run() {
   pthreadpool_t pool = pools_[static_cast<size_t>(candidate)];
   const auto frame_start = std::chrono::steady_clock::now();
   const uint64_t regions_before = parallel_regions_started();
+  if (half_boundary_) EGP_RETURN_IF_ERROR(half_boundary_->convert_input(pool));
   for (size_t i = 0; i < ops_.size(); ++i) {
     // One loop for both modes: reading the clock only when profiling costs a predictable branch.
     const auto start = profile_ ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point();
     EGP_RETURN_IF_ERROR(ops_[i]->run(op_parallel_[i] ? pool : nullptr));
     if (profile_) op_ms_[i] += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   }
+  if (half_boundary_) EGP_RETURN_IF_ERROR(half_boundary_->convert_outputs(pool));
   parallel_regions_ += parallel_regions_started() - regions_before;
   // The first frame pays for cold caches and page faults: it would make its count look slow.
   if (runs_ > 1)

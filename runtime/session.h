@@ -23,6 +23,7 @@
 namespace egp {
 
 class PreparedOp;
+class HalfBoundary;
 
 inline constexpr int kMaxSessionThreads = 64;
 
@@ -105,6 +106,7 @@ class Session {
   size_t arena_bytes_ = 0;
   size_t packed_weight_bytes_ = 0;
   std::vector<std::unique_ptr<PreparedOp>> ops_;
+  std::unique_ptr<HalfBoundary> half_boundary_;  // an fp16 session's fp32 input and outputs
   std::vector<int> op_type_;  // fb::OpParams of each prepared op
   std::vector<bool> op_parallel_;  // false for ops too small to split
   TensorView input_;

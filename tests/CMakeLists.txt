@@ -130,6 +130,9 @@ if(CMAKE_CROSSCOMPILING AND NOT EGP_BUILD_CONVERTER)
   set(EGP_EMULATED_PARITY "egopose_op13_256;egopose_op9_256" CACHE STRING
       "Exports the emulated network parity runs with NEON kernels (the first also scalar and on cortex-a53)")
   set(EGP_A53_ENV "QEMU_CPU=cortex-a53")
+  # Per output, of max|ref|: the seeded parity export in fp16 arithmetic under cortex-a76
+  # (measured 8.2e-2 .. 2.3e-1: the stand-in weights amplify rounding ~100x).
+  set(EGP_A76_FP16_PARITY_TOLERANCE 0.35)
   # The kernels the parity runs with: NEON on ARM64; on x64 (Windows under wine) the best the CPU has.
   set(EGP_PARITY_ISA_ENV "EGP_FORCE_ISA=neon")
   if(NOT CMAKE_SYSTEM_PROCESSOR MATCHES "^(aarch64|arm64)$")
@@ -184,10 +187,39 @@ ls '${EGP_CONVERTED_DIR}' | grep -c egp")
     message(WARNING "egopose: EGP_HOST_EGOPOSE is not set, so the ARM64 build runs no network parity "
                     "(tools/build.sh arm64 sets it to the release build's egopose)")
   endif()
-  # The kernels' ISA choice and every twin against its reference on the A53.
+  # The kernels' ISA choice and every twin against its reference on the A53 (which also must
+  # not pick the FP16 twins).
   if(CMAKE_SYSTEM_NAME STREQUAL "Linux")
-    add_test(NAME cortex_a53/kernels COMMAND egp_kernel_tests "--test-case=isa:*,*every ISA*")
+    add_test(NAME cortex_a53/kernels COMMAND egp_kernel_tests "--test-case=isa:*,*every ISA*,f16: the table*")
     set_tests_properties(cortex_a53/kernels PROPERTIES ENVIRONMENT "${EGP_A53_ENV}" LABELS cortex_a53)
+  endif()
+  # fp16 arithmetic on the closest qemu model of HoloLens 2's Cortex-A75 (ARMv8.2-A with FP16
+  # arithmetic, no SVE): the FP16 kernel twins against their references, the shipped trained
+  # model in fp16 against itself in fp32, and the seeded parity exports converted with
+  # --precision fp16 against PyTorch.
+  if(CMAKE_SYSTEM_NAME STREQUAL "Linux" AND CMAKE_SYSTEM_PROCESSOR MATCHES "^(aarch64|arm64)$")
+    set(EGP_A76_ENV "QEMU_CPU=cortex-a76")
+    add_test(NAME cortex_a76/kernels_f16 COMMAND egp_kernel_tests "--test-case=f16:*")
+    set_tests_properties(cortex_a76/kernels_f16 PROPERTIES ENVIRONMENT "${EGP_A76_ENV}" LABELS cortex_a76)
+    add_executable(egp_fp16_arithmetic_tests runtime/fp16_arithmetic_test.cc)
+    target_link_libraries(egp_fp16_arithmetic_tests PRIVATE egp_test_support egp_runtime)
+    target_compile_definitions(egp_fp16_arithmetic_tests PRIVATE EGP_SHIPPED_MODEL="${PROJECT_SOURCE_DIR}/models/egopose_syndrill.egp")
+    add_test(NAME cortex_a76/fp16_shipped_model COMMAND egp_fp16_arithmetic_tests)
+    set_tests_properties(cortex_a76/fp16_shipped_model PROPERTIES ENVIRONMENT "${EGP_A76_ENV}" LABELS cortex_a76)
+    if(EGP_HOST_EGOPOSE)
+      set(fp16_dir ${CMAKE_BINARY_DIR}/converted_models_fp16)
+      add_test(NAME convert_test_models_fp16
+               COMMAND bash -c "set -e; rm -rf '${fp16_dir}'; mkdir -p '${fp16_dir}'; \
+'${EGP_HOST_EGOPOSE}' convert '${EGP_MODELS_DIR}/${first}.onnx' --precision fp16 -o '${fp16_dir}/${first}.egp' >/dev/null")
+      set_tests_properties(convert_test_models_fp16 PROPERTIES FIXTURES_SETUP converted_models_fp16)
+      # The seeded stand-in weights amplify rounding ~100x (network_parity_fp16 in the host suite
+      # needs 8e-2 for the weights' rounding alone): the bound catches a broken fp16 path (O(1)
+      # errors), not the last digit; cortex_a76/fp16_shipped_model is the accuracy check.
+      add_test(NAME cortex_a76/network_parity_fp16/${first} COMMAND egp_network_parity_tests --subcase=${first})
+      set_tests_properties(cortex_a76/network_parity_fp16/${first} PROPERTIES FIXTURES_REQUIRED converted_models_fp16
+                           ENVIRONMENT "EGP_MODELS_DIR=${EGP_MODELS_DIR};EGP_CONVERTED_DIR=${fp16_dir};EGP_EXPECTED_VARIANTS=1;EGP_PARITY_PRECISION=fp16;EGP_PARITY_TOLERANCE=${EGP_A76_FP16_PARITY_TOLERANCE};${EGP_A76_ENV}"
+                           LABELS cortex_a76)
+    endif()
   endif()
 endif()
 if(WIN32)

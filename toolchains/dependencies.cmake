@@ -35,9 +35,17 @@ if((EGP_BUILD_TESTS OR EGP_BUILD_BENCH OR EGP_BUILD_CONVERTER) AND NOT CMAKE_DIS
   set(EGP_HAVE_OPENCV ON)
   egp_find_library(opencv_core opencv2/core.hpp opencv_core opencv4)
   egp_find_library(opencv_imgproc opencv2/imgproc.hpp opencv_imgproc opencv4)
-  egp_find_library(opencv_imgcodecs opencv2/imgcodecs.hpp opencv_imgcodecs opencv4)
   set_property(TARGET egp::opencv_imgproc APPEND PROPERTY INTERFACE_LINK_LIBRARIES egp::opencv_core)
-  set_property(TARGET egp::opencv_imgcodecs APPEND PROPERTY INTERFACE_LINK_LIBRARIES egp::opencv_imgproc)
+  # imgcodecs (the CLI's PNG/JPEG pictures) is optional in cross builds: Debian's
+  # libopencv-imgcodecs-dev:arm64 cannot be multiarch-installed without removing amd64 packages,
+  # so the ARM64 build goes without pictures (platform/CMakeLists.txt builds no egp_overlay).
+  if(CMAKE_CROSSCOMPILING)
+    find_library(opencv_imgcodecs_LIBRARY opencv_imgcodecs)
+  endif()
+  if(NOT CMAKE_CROSSCOMPILING OR opencv_imgcodecs_LIBRARY)
+    egp_find_library(opencv_imgcodecs opencv2/imgcodecs.hpp opencv_imgcodecs opencv4)
+    set_property(TARGET egp::opencv_imgcodecs APPEND PROPERTY INTERFACE_LINK_LIBRARIES egp::opencv_imgproc)
+  endif()
 elseif(EGP_BUILD_TESTS OR EGP_BUILD_BENCH)
   message(FATAL_ERROR "egopose: the tests and benchmarks need OpenCV (its pre-processing is their reference); "
                       "configure with -DEGP_BUILD_TESTS=OFF -DEGP_BUILD_BENCH=OFF for a build without it")

@@ -3,7 +3,15 @@
 # (insn_count_plugin.c), for our runtime and for ONNX Runtime's arm64 library (from the
 # onnxruntime-node npm package) on the same network at 1 thread, and their ratio.
 #
-#   bash bench/qemu/insn_bench.sh [--model NAME] [--runs R1,R2] [--cpu CPU]
+#   bash bench/qemu/insn_bench.sh [--model NAME] [--runs R1,R2] [--cpu CPU] [--precision fp16]
+#
+# --precision fp16 compares our runtime with itself instead: the fp16 .egp (convert --precision
+# fp16) run with --precision fp16 (XNNPACK's f16 operators and the FP16 NEON kernels; the CPU
+# must have FP16 arithmetic, as cortex-a76 does) against the fp32 .egp in fp32, and reports the
+# ratio fp16/fp32 (target <= 0.6). It needs no ONNX Runtime. A count is not a time: an fp16
+# vector instruction does twice the lanes of an fp32 one at the same issue rate on the A75, but
+# loads, converts and the scalar glue count alike, and memory traffic (halved by fp16) is
+# invisible to it.
 #
 # NAME is an export in build/models (default egopose_op13_256: opset 13 at 256, whose pads ORT
 # keeps dynamic, so its Pad+MaxPool fusion bug does not apply). Each program runs the network
@@ -18,15 +26,20 @@
 # Writes build/qemu/ (plugin, ort_run, the .egp, logs, insn_bench.json).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
-model=egopose_op13_256 runs=1,3 cpu=cortex-a76
+model=egopose_op13_256 runs=1,3 cpu=cortex-a76 precision=fp32
 while (($#)); do
   case "$1" in
     --model) model=$2; shift 2 ;;
     --runs) runs=$2; shift 2 ;;
     --cpu) cpu=$2; shift 2 ;;
-    *) echo "usage: bench/qemu/insn_bench.sh [--model NAME] [--runs R1,R2] [--cpu CPU]" >&2; exit 2 ;;
+    --precision) precision=$2; shift 2 ;;
+    *) echo "usage: bench/qemu/insn_bench.sh [--model NAME] [--runs R1,R2] [--cpu CPU] [--precision fp16]" >&2; exit 2 ;;
   esac
 done
+if [ "$precision" != fp32 ] && [ "$precision" != fp16 ]; then
+  echo "insn_bench: --precision must be fp16 (or fp32, the default: against ONNX Runtime)" >&2
+  exit 2
+fi
 r1=${runs%,*} r2=${runs#*,}
 if ! [[ $r1 =~ ^[0-9]+$ && $r2 =~ ^[0-9]+$ ]] || ((r2 <= r1)); then
   echo "insn_bench: --runs wants R1,R2 with R2 > R1" >&2
@@ -37,12 +50,13 @@ out=build/qemu
 onnx=build/models/$model.onnx
 ours=build/arm64/egopose
 host=build/release/egopose
-ort_lib=$(ls bench/peers/node_modules/onnxruntime-node/bin/napi-v*/linux/arm64/libonnxruntime.so.1 2>/dev/null | head -1)
+ort_lib=$(ls bench/peers/node_modules/onnxruntime-node/bin/napi-v*/linux/arm64/libonnxruntime.so.1 2>/dev/null | head -1 || true)
 missing() { echo "insn_bench: $1 is missing; $2" >&2; exit 1; }
 [ -f "$onnx" ] || missing "$onnx" "run /usr/bin/python3 tools/export_test_models.py"
 [ -x "$ours" ] || missing "$ours" "run tools/setup_arm64.sh and tools/build.sh arm64"
 [ -x "$host" ] || missing "$host" "run tools/build.sh release (it converts the model)"
-[ -n "$ort_lib" ] || missing "ONNX Runtime's arm64 library" "run: cd bench/peers && ONNXRUNTIME_NODE_INSTALL=skip npm ci"
+[ "$precision" = fp16 ] || [ -n "$ort_lib" ] ||
+  missing "ONNX Runtime's arm64 library" "run: cd bench/peers && ONNXRUNTIME_NODE_INSTALL=skip npm ci"
 command -v qemu-aarch64 >/dev/null || missing qemu-aarch64 "run tools/setup_arm64.sh"
 mkdir -p "$out"
 
@@ -52,7 +66,7 @@ if [ ! -f "$plugin" ] || [ bench/qemu/insn_count_plugin.c -nt "$plugin" ]; then
   gcc -O2 -Wall -Wextra -Werror -shared -fPIC -fvisibility=hidden bench/qemu/insn_count_plugin.c -o "$plugin"
 fi
 ort_run=$out/ort_run
-if [ ! -f "$ort_run" ] || [ bench/qemu/ort_run.cc -nt "$ort_run" ]; then
+if [ "$precision" = fp32 ] && { [ ! -f "$ort_run" ] || [ bench/qemu/ort_run.cc -nt "$ort_run" ]; }; then
   ort_dir=$(realpath "$(dirname "$ort_lib")")
   aarch64-linux-gnu-g++ -O2 -std=c++17 -Wall -Wextra -Werror bench/qemu/ort_run.cc -o "$ort_run" \
     -L"$ort_dir" -l:libonnxruntime.so.1 -Wl,-rpath,"$ort_dir"
@@ -62,6 +76,11 @@ if [ ! -f "$egp" ] || [ "$onnx" -nt "$egp" ] || [ "$host" -nt "$egp" ]; then
   "$host" convert "$onnx" -o "$egp" >/dev/null
 fi
 
+egp16=$out/${model}_fp16.egp
+if [ "$precision" = fp16 ] && { [ ! -f "$egp16" ] || [ "$onnx" -nt "$egp16" ] || [ "$host" -nt "$egp16" ]; }; then
+  "$host" convert "$onnx" --precision fp16 -o "$egp16" >/dev/null
+fi
+
 # count NAME R CMD...: guest instructions of one run, from the plugin's out= file.
 count() {
   local name=$1 r=$2
@@ -69,17 +88,38 @@ count() {
   QEMU_CPU=$cpu qemu-aarch64 -plugin "$plugin,out=$out/$name.$r.insns" "$@" >"$out/$name.$r.log" 2>&1 ||
     { cat "$out/$name.$r.log" >&2; echo "insn_bench: $name --runs $r failed" >&2; return 1; }
 }
+insns() { sed -n 's/^insns \([0-9]*\)$/\1/p' "$out/$1.$2.insns"; }
+per_run() { echo $((($(insns "$1" "$r2") - $(insns "$1" "$r1")) / (r2 - r1))); }
 echo "insn_bench: $model on qemu-aarch64 -cpu $cpu, runs $r1 and $r2 (4 emulated processes, 2 at a time)"
 start=$SECONDS
 pids=()
+if [ "$precision" = fp16 ]; then
+  for r in "$r1" "$r2"; do
+    count ours "$r" "$ours" bench "$egp" --threads 1 --runs "$r" --precision fp32 & pids+=($!)
+    count ours16 "$r" "$ours" bench "$egp16" --threads 1 --runs "$r" --precision fp16 & pids+=($!)
+    for p in "${pids[@]}"; do wait "$p"; done
+    pids=()
+  done
+  fp32_per=$(per_run ours) fp16_per=$(per_run ours16)
+  ratio=$(awk -v a="$fp16_per" -v b="$fp32_per" 'BEGIN { printf "%.3f", a / b }')
+  verdict=$(awk -v r="$ratio" 'BEGIN { print (r <= 0.6 ? "met" : "NOT met") }')
+  printf '%-14s %16s %16s %18s\n' "egopose" "insns(R=$r1)" "insns(R=$r2)" "insns/inference"
+  printf '%-14s %16s %16s %18s\n' "fp32" "$(insns ours "$r1")" "$(insns ours "$r2")" "$fp32_per"
+  printf '%-14s %16s %16s %18s\n' "fp16" "$(insns ours16 "$r1")" "$(insns ours16 "$r2")" "$fp16_per"
+  echo "ratio fp16/fp32: $ratio (target <= 0.6: $verdict; $((SECONDS - start)) s)"
+  cat >"$out/insn_bench_fp16.json" <<EOF
+{"model": "$model", "cpu": "$cpu", "runs": [$r1, $r2], "threads": 1,
+ "fp32_insns": [$(insns ours "$r1"), $(insns ours "$r2")], "fp16_insns": [$(insns ours16 "$r1"), $(insns ours16 "$r2")],
+ "fp32_per_inference": $fp32_per, "fp16_per_inference": $fp16_per, "ratio": $ratio}
+EOF
+  exit 0
+fi
 for r in "$r1" "$r2"; do
   count ours "$r" "$ours" bench "$egp" --threads 1 --runs "$r" & pids+=($!)
   count ort "$r" "$ort_run" "$onnx" "$r" & pids+=($!)
   for p in "${pids[@]}"; do wait "$p"; done
   pids=()
 done
-insns() { sed -n 's/^insns \([0-9]*\)$/\1/p' "$out/$1.$2.insns"; }
-per_run() { echo $((($(insns "$1" "$r2") - $(insns "$1" "$r1")) / (r2 - r1))); }
 ours_per=$(per_run ours) ort_per=$(per_run ort)
 ratio=$(awk -v a="$ours_per" -v b="$ort_per" 'BEGIN { printf "%.3f", a / b }')
 verdict=$(awk -v r="$ratio" 'BEGIN { print (r <= 0.6 ? "met" : "NOT met") }')

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 
 namespace egp::kernels {
 
@@ -23,5 +24,13 @@ void channel_scale_avx512(const float* x, const float* scale, float* y, int chan
                           size_t pixel_end);
 void channel_scale_neon(const float* x, const float* scale, float* y, int channels, size_t pixel_begin,
                         size_t pixel_end);
+
+// fp16 storage: the product rounded to half once (exact twins).
+using ChannelScaleF16Fn = void (*)(const uint16_t* x, const uint16_t* scale, uint16_t* y, int channels,
+                                   size_t pixel_begin, size_t pixel_end);
+void channel_scale_f16_ref(const uint16_t* x, const uint16_t* scale, uint16_t* y, int channels, size_t pixel_begin,
+                           size_t pixel_end);
+void channel_scale_f16_neon(const uint16_t* x, const uint16_t* scale, uint16_t* y, int channels, size_t pixel_begin,
+                            size_t pixel_end);
 
 }  // namespace egp::kernels

@@ -3,6 +3,8 @@
 // not XNNPACK's max-pool padding, which ignores padded cells (-inf semantics).
 #pragma once
 
+#include <cstdint>
+
 namespace egp::kernels {
 
 struct MaxPoolParams {
@@ -45,5 +47,11 @@ void maxpool2d_zero_scalar(const MaxPoolParams& params, const float* in, float* 
 void maxpool2d_zero_avx2(const MaxPoolParams& params, const float* in, float* out, int row_begin, int row_end);
 void maxpool2d_zero_avx512(const MaxPoolParams& params, const float* in, float* out, int row_begin, int row_end);
 void maxpool2d_zero_neon(const MaxPoolParams& params, const float* in, float* out, int row_begin, int row_end);
+
+// fp16 storage; exact like the float twins.
+using MaxPool2dZeroF16Fn = void (*)(const MaxPoolParams& params, const uint16_t* in, uint16_t* out, int row_begin,
+                                    int row_end);
+void maxpool2d_zero_f16_ref(const MaxPoolParams& params, const uint16_t* in, uint16_t* out, int row_begin, int row_end);
+void maxpool2d_zero_f16_neon(const MaxPoolParams& params, const uint16_t* in, uint16_t* out, int row_begin, int row_end);
 
 }  // namespace egp::kernels

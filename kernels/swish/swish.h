@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 
 namespace egp::kernels {
 
@@ -16,6 +17,13 @@ void swish_scalar(const float* x, float* y, size_t begin, size_t end);
 void swish_avx2(const float* x, float* y, size_t begin, size_t end);    // x86-64 builds only
 void swish_avx512(const float* x, float* y, size_t begin, size_t end);  // x86-64 builds only
 void swish_neon(const float* x, float* y, size_t begin, size_t end);    // aarch64 builds only
+
+// fp16 storage: y = swish(x) rounded to half. The _ref computes in double from the widened
+// halves; _neon_f16 (aarch64 builds, ARMv8.2 FP16 CPUs only) computes in half: within 3 half
+// ulps + 2^-20 (results under 1e-4 come from a subnormal exp), and 0 below -24.
+using SwishF16Fn = void (*)(const uint16_t* x, uint16_t* y, size_t begin, size_t end);
+void swish_f16_ref(const uint16_t* x, uint16_t* y, size_t begin, size_t end);
+void swish_f16_neon(const uint16_t* x, uint16_t* y, size_t begin, size_t end);
 
 // The definition every swish in the library is checked against, in double:
 // x / (1 + exp(-x)), with swish(+inf) = +inf and swish(-inf) = -0.

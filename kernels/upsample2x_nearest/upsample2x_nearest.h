@@ -1,6 +1,8 @@
 // Nearest-neighbour 2x upsampling of an NHWC tensor: out[y, x, c] = in[y / 2, x / 2, c].
 #pragma once
 
+#include <cstdint>
+
 namespace egp::kernels {
 
 struct Upsample2xParams {
@@ -22,5 +24,13 @@ void upsample2x_nearest_avx512(const Upsample2xParams& params, const float* in, 
                                int row_end);
 void upsample2x_nearest_neon(const Upsample2xParams& params, const float* in, float* out, int row_begin,
                              int row_end);
+
+// fp16 storage; exact (a copy of the half bits).
+using Upsample2xNearestF16Fn = void (*)(const Upsample2xParams& params, const uint16_t* in, uint16_t* out,
+                                        int row_begin, int row_end);
+void upsample2x_nearest_f16_ref(const Upsample2xParams& params, const uint16_t* in, uint16_t* out, int row_begin,
+                                int row_end);
+void upsample2x_nearest_f16_neon(const Upsample2xParams& params, const uint16_t* in, uint16_t* out, int row_begin,
+                                 int row_end);
 
 }  // namespace egp::kernels

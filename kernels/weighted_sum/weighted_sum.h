@@ -2,6 +2,8 @@
 // NHWC inputs, each brought to the output size by its own transform, in one pass over memory.
 #pragma once
 
+#include <cstdint>
+
 #include "kernels/activation.h"
 
 namespace egp::kernels {
@@ -17,19 +19,26 @@ enum class FuseTransform {
 
 inline constexpr int kMaxWeightedSumInputs = 3;
 
-struct WeightedSumInput {
-  const float* data;  // h x w x channels, contiguous
+// Element is float, or uint16_t for the fp16 twins (IEEE half bits).
+template <typename Element>
+struct WeightedSumInputOf {
+  const Element* data;  // h x w x channels, contiguous
   int h, w;
   FuseTransform transform;
   float weight;  // already normalized by the converter (w_i / (sum_j w_j + eps))
 };
 
-struct WeightedSumParams {
+template <typename Element>
+struct WeightedSumParamsOf {
   int out_h, out_w, channels;
   int count;  // 1..kMaxWeightedSumInputs inputs are used
-  WeightedSumInput inputs[kMaxWeightedSumInputs];
+  WeightedSumInputOf<Element> inputs[kMaxWeightedSumInputs];
   Activation activation;  // kSwish in the network
 };
+
+using WeightedSumInput = WeightedSumInputOf<float>;
+using WeightedSumParams = WeightedSumParamsOf<float>;
+using WeightedSumF16Params = WeightedSumParamsOf<uint16_t>;
 
 // Writes output rows [row_begin, row_end), 0 <= row_begin <= row_end <= out_h, of the
 // out_h x out_w x channels tensor `out`. `out` must not overlap any input. Disjoint row ranges
@@ -43,6 +52,12 @@ void weighted_sum_scalar(const WeightedSumParams& params, float* out, int row_be
 void weighted_sum_avx2(const WeightedSumParams& params, float* out, int row_begin, int row_end);
 void weighted_sum_avx512(const WeightedSumParams& params, float* out, int row_begin, int row_end);
 void weighted_sum_neon(const WeightedSumParams& params, float* out, int row_begin, int row_end);
+
+// fp16 storage. The ref sums in double and rounds once; _neon_f16 (ARMv8.2 FP16) sums in half
+// FMA: within a few half ulps of the sum of |w_i * T_i(in_i)| (tests/kernels/f16_kernels_test.cc).
+using WeightedSumF16Fn = void (*)(const WeightedSumF16Params& params, uint16_t* out, int row_begin, int row_end);
+void weighted_sum_f16_ref(const WeightedSumF16Params& params, uint16_t* out, int row_begin, int row_end);
+void weighted_sum_f16_neon(const WeightedSumF16Params& params, uint16_t* out, int row_begin, int row_end);
 
 struct MaxPoolParams;
 // A 3x3 s2 TF-SAME zero-padded max-pool (maxpool_is_same_3x3s2) as a one-input weighted sum with

@@ -1,8 +1,9 @@
-// Reference twin: the spec. Every output element is computed on its own: each transform from its
-// definition, the sum and the activation in double, one rounding at the end.
+// Reference twins: the spec. Every output element is computed on its own: each transform from its
+// definition, the sum and the activation in double, one rounding at the end (to float or half).
 #include <cstddef>
 #include <limits>
 
+#include "kernels/half.h"
 #include "kernels/maxpool2d_zero/maxpool2d_zero.h"
 #include "kernels/swish/swish.h"
 #include "kernels/weighted_sum/weighted_sum.h"
@@ -10,11 +11,12 @@
 namespace egp::kernels {
 namespace {
 
-float input_at(const WeightedSumInput& in, int out_h, int out_w, int channels, int y, int x, int c) {
+template <typename Element>
+float input_at(const WeightedSumInputOf<Element>& in, int out_h, int out_w, int channels, int y, int x, int c) {
   const size_t c_count = static_cast<size_t>(channels);
   auto at = [&](int iy, int ix) {
-    return in.data[(static_cast<size_t>(iy) * static_cast<size_t>(in.w) + static_cast<size_t>(ix)) * c_count +
-                   static_cast<size_t>(c)];
+    return to_float(in.data[(static_cast<size_t>(iy) * static_cast<size_t>(in.w) + static_cast<size_t>(ix)) * c_count +
+                            static_cast<size_t>(c)]);
   };
   switch (in.transform) {
     case FuseTransform::kIdentity:
@@ -40,9 +42,8 @@ float input_at(const WeightedSumInput& in, int out_h, int out_w, int channels, i
   return std::numeric_limits<float>::quiet_NaN();
 }
 
-}  // namespace
-
-void weighted_sum_ref(const WeightedSumParams& p, float* out, int row_begin, int row_end) {
+template <typename Element>
+void weighted_sum_loop(const WeightedSumParamsOf<Element>& p, Element* out, int row_begin, int row_end) {
   for (int y = row_begin; y < row_end; ++y) {
     for (int x = 0; x < p.out_w; ++x) {
       for (int c = 0; c < p.channels; ++c) {
@@ -54,10 +55,20 @@ void weighted_sum_ref(const WeightedSumParams& p, float* out, int row_begin, int
         if (p.activation == Activation::kSwish) sum = swish_reference(sum);
         out[(static_cast<size_t>(y) * static_cast<size_t>(p.out_w) + static_cast<size_t>(x)) *
                 static_cast<size_t>(p.channels) +
-            static_cast<size_t>(c)] = static_cast<float>(sum);
+            static_cast<size_t>(c)] = from_double<Element>(sum);
       }
     }
   }
+}
+
+}  // namespace
+
+void weighted_sum_ref(const WeightedSumParams& p, float* out, int row_begin, int row_end) {
+  weighted_sum_loop(p, out, row_begin, row_end);
+}
+
+void weighted_sum_f16_ref(const WeightedSumF16Params& p, uint16_t* out, int row_begin, int row_end) {
+  weighted_sum_loop(p, out, row_begin, row_end);
 }
 
 }  // namespace egp::kernels

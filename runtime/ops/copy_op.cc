@@ -39,6 +39,8 @@ class CopyOp final : public PreparedOp {
 }  // namespace
 
 Status create_copy_op(const OpContext& ctx, std::unique_ptr<PreparedOp>* out) {
+  if (ctx.half)
+    return unsupported(ctx.describe() + ": the general data movement (Copy) has no fp16 path yet; run with precision fp32");
   // Model::load checked every piece: input index, rank, and that all addresses lie inside.
   const auto* pieces = ctx.op->params_as_Copy()->pieces();
   std::vector<PreparedPiece> prepared;

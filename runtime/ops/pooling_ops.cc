@@ -14,13 +14,14 @@ namespace {
 constexpr size_t kRowTile = 2;
 
 // A kernel that writes output rows [begin, end) given its params: split by rows over the pool.
-template <typename Params>
-using RowKernelFn = void (*)(const Params&, const float*, float*, int, int);
+// Element is float (kernels::KernelTable) or uint16_t halves (kernels::HalfKernelTable).
+template <typename Params, typename Element>
+using RowKernelFn = void (*)(const Params&, const Element*, Element*, int, int);
 
-template <typename Params, RowKernelFn<Params> kernels::KernelTable::*Kernel>
+template <typename Params, typename Element, typename Table, RowKernelFn<Params, Element> Table::*Kernel>
 class RowParallelOp final : public PreparedOp {
  public:
-  RowParallelOp(const Params& p, const float* in, float* out, const kernels::KernelTable* k) : p_(p), in_(in), out_(out), k_(k) {}
+  RowParallelOp(const Params& p, const Element* in, Element* out, const Table* k) : p_(p), in_(in), out_(out), k_(k) {}
   Status run(pthreadpool_t pool) override {
     parallel_for(pool, static_cast<size_t>(p_.out_h), kRowTile, tile, this);
     return Status();
@@ -32,10 +33,20 @@ class RowParallelOp final : public PreparedOp {
     (op->k_->*Kernel)(op->p_, op->in_, op->out_, static_cast<int>(begin), static_cast<int>(begin + count));
   }
   Params p_;
-  const float* in_;
-  float* out_;
-  const kernels::KernelTable* k_;
+  const Element* in_;
+  Element* out_;
+  const Table* k_;
 };
+
+// Creates the float or the half twin of a row-parallel op for ctx's precision.
+template <typename Params, RowKernelFn<Params, float> kernels::KernelTable::*Kernel,
+          RowKernelFn<Params, uint16_t> kernels::HalfKernelTable::*HalfKernel>
+std::unique_ptr<PreparedOp> make_row_parallel(const OpContext& ctx, const Params& p) {
+  if (ctx.half)
+    return std::make_unique<RowParallelOp<Params, uint16_t, kernels::HalfKernelTable, HalfKernel>>(
+        p, ctx.input_half(0), ctx.output_half(), ctx.half_kernels);
+  return std::make_unique<RowParallelOp<Params, float, kernels::KernelTable, Kernel>>(p, ctx.input(0), ctx.output(), ctx.kernels);
+}
 
 class XnnRunOp final : public PreparedOp {
  public:
@@ -48,9 +59,10 @@ class XnnRunOp final : public PreparedOp {
   XnnOperator op_;
 };
 
+template <typename Element, typename Table>
 class GlobalAveragePoolOp final : public PreparedOp {
  public:
-  GlobalAveragePoolOp(const float* in, size_t pixels, int channels, float* out, const kernels::KernelTable* k)
+  GlobalAveragePoolOp(const Element* in, size_t pixels, int channels, Element* out, const Table* k)
       : in_(in), pixels_(pixels), channels_(channels), out_(out), k_(k) {}
   Status run(pthreadpool_t) override {
     // One call: the SE squeeze reads at most a few hundred KB, less than a thread hand-off costs.
@@ -59,15 +71,12 @@ class GlobalAveragePoolOp final : public PreparedOp {
   }
 
  private:
-  const float* in_;
+  const Element* in_;
   size_t pixels_;
   int channels_;
-  float* out_;
-  const kernels::KernelTable* k_;
+  Element* out_;
+  const Table* k_;
 };
-
-using ZeroPadMaxPoolOp = RowParallelOp<kernels::MaxPoolParams, &kernels::KernelTable::maxpool2d_zero>;
-using UpsampleOp = RowParallelOp<kernels::Upsample2xParams, &kernels::KernelTable::upsample2x_nearest>;
 
 }  // namespace
 
@@ -79,32 +88,47 @@ Status create_max_pool2d_op(const OpContext& ctx, std::unique_ptr<PreparedOp>* o
     const kernels::MaxPoolParams mp = kernels::maxpool_params_explicit(
         h, w, c, p->kernel_h(), p->kernel_w(), p->stride_h(), p->stride_w(), p->pad_top(), p->pad_left(), p->pad_bottom(),
         p->pad_right());
-    *out = std::make_unique<ZeroPadMaxPoolOp>(mp, ctx.input(0), ctx.output(), ctx.kernels);
+    *out = make_row_parallel<kernels::MaxPoolParams, &kernels::KernelTable::maxpool2d_zero,
+                             &kernels::HalfKernelTable::maxpool2d_zero>(ctx, mp);
     return Status();
   }
   const float inf = std::numeric_limits<float>::infinity();
   xnn_operator_t op = nullptr;
-  EGP_RETURN_IF_ERROR(xnn_check(
-      xnn_create_max_pooling2d_nhwc_f32(static_cast<uint32_t>(p->pad_top()), static_cast<uint32_t>(p->pad_right()),
-                                        static_cast<uint32_t>(p->pad_bottom()), static_cast<uint32_t>(p->pad_left()),
-                                        static_cast<uint32_t>(p->kernel_h()), static_cast<uint32_t>(p->kernel_w()),
-                                        static_cast<uint32_t>(p->stride_h()), static_cast<uint32_t>(p->stride_w()), 1, 1,
-                                        static_cast<size_t>(c), static_cast<size_t>(c), static_cast<size_t>(c), -inf,
-                                        inf, kXnnOperatorFlags, &op),
-      ctx, "xnn_create_max_pooling2d_nhwc_f32"));
+  auto create = [&](auto create_fn) {
+    return create_fn(static_cast<uint32_t>(p->pad_top()), static_cast<uint32_t>(p->pad_right()),
+                     static_cast<uint32_t>(p->pad_bottom()), static_cast<uint32_t>(p->pad_left()),
+                     static_cast<uint32_t>(p->kernel_h()), static_cast<uint32_t>(p->kernel_w()),
+                     static_cast<uint32_t>(p->stride_h()), static_cast<uint32_t>(p->stride_w()), 1, 1, static_cast<size_t>(c),
+                     static_cast<size_t>(c), static_cast<size_t>(c), -inf, inf, kXnnOperatorFlags, &op);
+  };
+  const size_t hs = static_cast<size_t>(h), ws = static_cast<size_t>(w);
+  if (ctx.half) {
+    EGP_RETURN_IF_ERROR(xnn_check(create(xnn_create_max_pooling2d_nhwc_f16), ctx, "xnn_create_max_pooling2d_nhwc_f16"));
+  } else {
+    EGP_RETURN_IF_ERROR(xnn_check(create(xnn_create_max_pooling2d_nhwc_f32), ctx, "xnn_create_max_pooling2d_nhwc_f32"));
+  }
   XnnOperator owned(op);
-  EGP_RETURN_IF_ERROR(xnn_check(xnn_setup_max_pooling2d_nhwc_f32(op, 1, static_cast<size_t>(h), static_cast<size_t>(w),
-                                                                 ctx.input(0), ctx.output(), ctx.threadpool),
-                                ctx, "xnn_setup_max_pooling2d_nhwc_f32"));
+  if (ctx.half) {
+    EGP_RETURN_IF_ERROR(xnn_check(xnn_setup_max_pooling2d_nhwc_f16(op, 1, hs, ws, ctx.input_half(0), ctx.output_half(), ctx.threadpool),
+                                  ctx, "xnn_setup_max_pooling2d_nhwc_f16"));
+  } else {
+    EGP_RETURN_IF_ERROR(xnn_check(xnn_setup_max_pooling2d_nhwc_f32(op, 1, hs, ws, ctx.input(0), ctx.output(), ctx.threadpool),
+                                  ctx, "xnn_setup_max_pooling2d_nhwc_f32"));
+  }
   *out = std::make_unique<XnnRunOp>(std::move(owned));
   return Status();
 }
 
 Status create_global_average_pool_op(const OpContext& ctx, std::unique_ptr<PreparedOp>* out) {
   const fb::Tensor& in = ctx.input_tensor(0);
-  *out = std::make_unique<GlobalAveragePoolOp>(ctx.input(0),
-                                               static_cast<size_t>(tensor_dim(in, 1)) * static_cast<size_t>(tensor_dim(in, 2)),
-                                               tensor_dim(in, 3), ctx.output(), ctx.kernels);
+  const size_t pixels = static_cast<size_t>(tensor_dim(in, 1)) * static_cast<size_t>(tensor_dim(in, 2));
+  if (ctx.half) {
+    *out = std::make_unique<GlobalAveragePoolOp<uint16_t, kernels::HalfKernelTable>>(ctx.input_half(0), pixels, tensor_dim(in, 3),
+                                                                                    ctx.output_half(), ctx.half_kernels);
+  } else {
+    *out = std::make_unique<GlobalAveragePoolOp<float, kernels::KernelTable>>(ctx.input(0), pixels, tensor_dim(in, 3),
+                                                                             ctx.output(), ctx.kernels);
+  }
   return Status();
 }
 
@@ -112,7 +136,8 @@ Status create_upsample_op(const OpContext& ctx, std::unique_ptr<PreparedOp>* out
   const fb::Tensor& in = ctx.input_tensor(0);
   const fb::Tensor& o = ctx.output_tensor();
   const kernels::Upsample2xParams p{tensor_dim(in, 1), tensor_dim(in, 2), tensor_dim(in, 3), tensor_dim(o, 1), tensor_dim(o, 2)};
-  *out = std::make_unique<UpsampleOp>(p, ctx.input(0), ctx.output(), ctx.kernels);
+  *out = make_row_parallel<kernels::Upsample2xParams, &kernels::KernelTable::upsample2x_nearest,
+                           &kernels::HalfKernelTable::upsample2x_nearest>(ctx, p);
   return Status();
 }
 

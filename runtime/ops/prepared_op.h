@@ -31,10 +31,16 @@ struct OpContext {
   float* const* tensor_data;  // arena address of every tensor (nullptr when not stored)
   pthreadpool_t threadpool;   // the session's pool (nullptr = caller's thread)
   const kernels::KernelTable* kernels;
+  // An fp16 session (Precision::kFp16): every tensor_data address holds IEEE halves, and the op
+  // computes in fp16 with these kernels and XNNPACK's f16 operators.
+  bool half = false;
+  const kernels::HalfKernelTable* half_kernels = nullptr;
 
   const fb::Tensor& tensor(int32_t index) const { return model->tensor(index); }
   float* input(uint32_t i) const { return tensor_data[op->inputs()->Get(i)]; }
   float* output(uint32_t i = 0) const { return tensor_data[op->outputs()->Get(i)]; }
+  uint16_t* input_half(uint32_t i) const { return reinterpret_cast<uint16_t*>(input(i)); }
+  uint16_t* output_half(uint32_t i = 0) const { return reinterpret_cast<uint16_t*>(output(i)); }
   const fb::Tensor& input_tensor(uint32_t i) const { return tensor(op->inputs()->Get(i)); }
   const fb::Tensor& output_tensor(uint32_t i = 0) const { return tensor(op->outputs()->Get(i)); }
   // "op 12 'Conv_34'", for error messages.

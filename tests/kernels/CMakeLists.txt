@@ -11,6 +11,7 @@ add_executable(egp_kernel_tests
   swish_test.cc
   upsample2x_nearest_test.cc
   weighted_sum_test.cc
+  f16_kernels_test.cc
 )
 target_link_libraries(egp_kernel_tests PRIVATE egp_kernels egp_test_support)
 egp_discover_tests(egp_kernel_tests TEST_PREFIX "kernels/")
