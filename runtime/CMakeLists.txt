@@ -27,6 +27,8 @@ add_library(egp_runtime STATIC
   page_memory.cc
   xnnpack_setup.cc
   session.cc
+  precision.cc
+  half_boundary.cc
   core_count.cc
   thread_choice.cc
   ops/prepared_op.cc

@@ -16,12 +16,14 @@
 #include <vector>
 
 #include "runtime/model.h"
+#include "runtime/precision.h"
 #include "runtime/status.h"
 #include "runtime/thread_choice.h"
 
 namespace egp {
 
 class PreparedOp;
+class HalfBoundary;
 
 inline constexpr int kMaxSessionThreads = 64;
 
@@ -35,6 +37,7 @@ struct SessionOptions {
   bool adapt_threads = true;
   std::vector<std::string> outputs;  // graph outputs to compute; empty = all
   bool profile = false;              // record the time of every op
+  Precision precision = Precision::kAuto;  // see runtime/precision.h
 };
 
 struct TensorView {
@@ -80,6 +83,8 @@ class Session {
   size_t enabled_op_count() const { return ops_.size(); }
   // The most threads it runs on: SessionOptions::threads after effective_threads().
   int threads() const { return threads_; }
+  // What it computes in: SessionOptions::precision after resolve_precision() (kFp32 or kFp16).
+  Precision precision() const { return precision_; }
   // The thread counts frames may run on, and how many frames ran on each.
   const ThreadChoice& thread_choice() const { return thread_choice_; }
   // Per op type, summed over runs since create; empty unless SessionOptions::profile.
@@ -93,6 +98,7 @@ class Session {
 
   const Model* model_ = nullptr;
   int threads_ = 1;
+  Precision precision_ = Precision::kFp32;
   ThreadChoice thread_choice_{1, false};
   // One pool per candidate of thread_choice_ (nullptr for 1: the caller's thread).
   std::array<pthreadpool_t, ThreadChoice::kMaxCandidates> pools_{};
@@ -100,6 +106,7 @@ class Session {
   size_t arena_bytes_ = 0;
   size_t packed_weight_bytes_ = 0;
   std::vector<std::unique_ptr<PreparedOp>> ops_;
+  std::unique_ptr<HalfBoundary> half_boundary_;  // an fp16 session's fp32 input and outputs
   std::vector<int> op_type_;  // fb::OpParams of each prepared op
   std::vector<bool> op_parallel_;  // false for ops too small to split
   TensorView input_;

@@ -1,4 +1,5 @@
-// egopose bench MODEL.egp [--threads N] [--fixed-threads] [--busy-threads K] [--runs R] [--json] [--profile]
+// egopose bench MODEL.egp [--threads N] [--fixed-threads] [--busy-threads K] [--runs R] [--precision P] [--json]
+//               [--profile]
 // Load, prepare, first-run, median and min latency, peak RSS, the frames per thread count and
 // (with --profile) time per op type.
 #include <algorithm>
@@ -30,6 +31,7 @@ struct BenchResult {
   double load_ms = 0, prepare_ms = 0, first_ms = 0, median_ms = 0, min_ms = 0;
   size_t peak_rss = 0, arena = 0, packed = 0;
   int runs = 0, threads = 1, busy_threads = 0;
+  Precision precision = Precision::kAuto;
 };
 
 // Threads that keep a core busy while the timed runs go on, as an app's render thread would.
@@ -63,8 +65,9 @@ std::string frames_per_count(const Session& s) {
 }
 
 void print_text(const std::string& path, const BenchResult& r, const Session& s, bool profile) {
-  std::printf("model %s: %zu ops, isa %s, %d thread(s)%s, %d busy thread(s)\n", path.c_str(), s.enabled_op_count(),
-              isa_in_use(), r.threads, s.thread_choice().candidate_count() > 1 ? " adaptive" : "", r.busy_threads);
+  std::printf("model %s: %zu ops, isa %s, %d thread(s)%s, %d busy thread(s), %s\n", path.c_str(), s.enabled_op_count(),
+              isa_in_use(), r.threads, s.thread_choice().candidate_count() > 1 ? " adaptive" : "", r.busy_threads,
+              precision_name(s.precision()));
   std::printf("frames on %s\n", frames_per_count(s).c_str());
   std::printf("load %.2f ms  prepare %.2f ms  first run %.2f ms\n", r.load_ms, r.prepare_ms, r.first_ms);
   std::printf("median %.3f ms  min %.3f ms  over %d runs\n", r.median_ms, r.min_ms, r.runs);
@@ -89,9 +92,9 @@ void print_json(const BenchResult& r, const Session& s, bool profile) {
     std::printf("%s\"%d\": %llu", i ? ", " : "", c.threads_of(i), static_cast<unsigned long long>(c.frames_on(i)));
   std::printf("}, \"runs\": %d, \"load_ms\": %.3f, \"prepare_ms\": %.3f, \"first_run_ms\": %.3f, "
               "\"median_ms\": %.4f, \"min_ms\": %.4f, \"peak_rss_bytes\": %zu, \"arena_bytes\": %zu, "
-              "\"packed_weight_bytes\": %zu, \"ops\": %zu, \"isa\": \"%s\"",
+              "\"packed_weight_bytes\": %zu, \"ops\": %zu, \"isa\": \"%s\", \"precision\": \"%s\"",
               r.runs, r.load_ms, r.prepare_ms, r.first_ms, r.median_ms, r.min_ms, r.peak_rss, r.arena,
-              r.packed, s.enabled_op_count(), isa_in_use());
+              r.packed, s.enabled_op_count(), isa_in_use(), precision_name(s.precision()));
   std::vector<OpTiming> p = s.profile();
   if (profile && !p.empty()) {
     std::printf(", \"parallel_regions_per_frame\": %.2f", s.parallel_regions_per_frame());
@@ -105,7 +108,8 @@ void print_json(const BenchResult& r, const Session& s, bool profile) {
 }  // namespace
 
 const CommandSpec kBenchSpec = {
-    "bench", "egopose bench MODEL.egp [--threads N] [--fixed-threads] [--busy-threads K] [--runs R] [--json] [--profile]",
+    "bench", "egopose bench MODEL.egp [--threads N] [--fixed-threads] [--busy-threads K] [--runs R] [--precision P]\n"
+    "                     [--json] [--profile]",
     "Loads and prepares the model, runs it on a fixed image-like input and prints load, prepare,\n"
     "first-run, minimum and median latency, the arena and peak RSS, and the kernel ISA in use\n"
     "(EGP_FORCE_ISA=scalar|avx2|avx512|neon overrides it).\n\n"
@@ -114,10 +118,12 @@ const CommandSpec kBenchSpec = {
     "  --fixed-threads   every frame on N threads (to measure one count)\n"
     "  --busy-threads K  K threads spin while the runs are timed, as an app's render thread would\n"
     "  --runs R          timed runs after the first (default 20)\n"
+    "  --precision P     auto (default: fp16 where the CPU has FP16 arithmetic and the weights are\n"
+    "                    fp16), fp32 or fp16 (fails on a CPU without FP16 arithmetic)\n"
     "  --json            one JSON object instead of text\n"
     "  --profile         time per op type and parallel regions per frame as well\n\n"
     "Exit codes: 0 ok, 1 error (the message names the file or value), 2 wrong command line.\n",
-    {"threads", "runs", "busy-threads"},
+    {"threads", "runs", "busy-threads", "precision"},
     {"json", "profile", "fixed-threads"}};
 
 int bench_command(int argc, char** argv) {
@@ -127,6 +133,7 @@ int bench_command(int argc, char** argv) {
   Status st = args.get_int("threads", 0, 0, kMaxSessionThreads, &r.threads);
   if (st.ok()) st = args.get_int("runs", 20, 1, 100000, &r.runs);
   if (st.ok()) st = args.get_int("busy-threads", 0, 0, 64, &r.busy_threads);
+  if (st.ok()) st = precision_option(args, &r.precision);
   if (!st.ok()) return usage_error(kBenchSpec, st.message());
   if (args.positional().size() != 1) return usage_error(kBenchSpec, "needs exactly one MODEL.egp");
 
@@ -140,6 +147,7 @@ int bench_command(int argc, char** argv) {
   options.threads = r.threads;
   options.adapt_threads = !args.has("fixed-threads");
   options.profile = args.has("profile");
+  options.precision = r.precision;
   std::unique_ptr<Session> session;
   t = Clock::now();
   st = Session::create(*model, options, &session);
