@@ -1,6 +1,6 @@
 // fp16 arithmetic on a CPU that has it (the arm64 suite runs this under qemu -cpu cortex-a76):
-// the shipped trained model (models/egopose_syndrill.egp, fp32 weights, which the fp16 session
-// narrows at prepare) computed in fp16 against the same model computed in fp32 (which matches
+// the shipped trained model (models/egopose_syndrill.egp, fp16 weights: the fp32 session widens
+// them at prepare) computed in fp16 against the same model computed in fp32 (which matches
 // PyTorch to 1e-4 elsewhere in the suite), on a photo-like input, per output relative to
 // max|fp32|. A trained network is the one whose accuracy matters: the seeded stand-ins of the
 // parity corpus amplify any rounding about 100x.
