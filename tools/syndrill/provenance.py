@@ -82,7 +82,9 @@ def main(argv=None):
         fp32_eval = json.loads(args.eval_egopose_fp32.read_text())
         record["test"]["egopose_fp32"] = fp32_eval["summary"]
         record["test"]["egopose_fp32_against_pytorch"] = runtime_against_pytorch(torch_eval, fp32_eval)
-    args.out.write_text(json.dumps(record, indent=1) + "\n")
+    # The training directory is machine-specific: written relative to the home directory.
+    text = json.dumps(record, indent=1).replace(str(Path.home()), "~")
+    args.out.write_text(text + "\n")
     print(args.out)
     return 0
 
