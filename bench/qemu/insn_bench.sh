@@ -90,6 +90,15 @@ count() {
 }
 insns() { sed -n 's/^insns \([0-9]*\)$/\1/p' "$out/$1.$2.insns"; }
 per_run() { echo $((($(insns "$1" "$r2") - $(insns "$1" "$r1")) / (r2 - r1))); }
+# ratio A_PER B_PER: "0.642"; verdict RATIO: against the 0.6 target
+ratio_of() { awk -v a="$1" -v b="$2" 'BEGIN { printf "%.3f", a / b }'; }
+verdict_of() { awk -v r="$1" 'BEGIN { print (r <= 0.6 ? "met" : "NOT met") }'; }
+# table HEADING LABEL_A KEY_A LABEL_B KEY_B: the counts at both run counts and per inference
+table() {
+  printf '%-14s %16s %16s %18s\n' "$1" "insns(R=$r1)" "insns(R=$r2)" "insns/inference"
+  printf '%-14s %16s %16s %18s\n' "$2" "$(insns "$3" "$r1")" "$(insns "$3" "$r2")" "$(per_run "$3")"
+  printf '%-14s %16s %16s %18s\n' "$4" "$(insns "$5" "$r1")" "$(insns "$5" "$r2")" "$(per_run "$5")"
+}
 echo "insn_bench: $model on qemu-aarch64 -cpu $cpu, runs $r1 and $r2 (4 emulated processes, 2 at a time)"
 start=$SECONDS
 pids=()
@@ -101,12 +110,9 @@ if [ "$precision" = fp16 ]; then
     pids=()
   done
   fp32_per=$(per_run ours) fp16_per=$(per_run ours16)
-  ratio=$(awk -v a="$fp16_per" -v b="$fp32_per" 'BEGIN { printf "%.3f", a / b }')
-  verdict=$(awk -v r="$ratio" 'BEGIN { print (r <= 0.6 ? "met" : "NOT met") }')
-  printf '%-14s %16s %16s %18s\n' "egopose" "insns(R=$r1)" "insns(R=$r2)" "insns/inference"
-  printf '%-14s %16s %16s %18s\n' "fp32" "$(insns ours "$r1")" "$(insns ours "$r2")" "$fp32_per"
-  printf '%-14s %16s %16s %18s\n' "fp16" "$(insns ours16 "$r1")" "$(insns ours16 "$r2")" "$fp16_per"
-  echo "ratio fp16/fp32: $ratio (target <= 0.6: $verdict; $((SECONDS - start)) s)"
+  ratio=$(ratio_of "$fp16_per" "$fp32_per")
+  table egopose fp32 ours fp16 ours16
+  echo "ratio fp16/fp32: $ratio (target <= 0.6: $(verdict_of "$ratio"); $((SECONDS - start)) s)"
   cat >"$out/insn_bench_fp16.json" <<EOF
 {"model": "$model", "cpu": "$cpu", "runs": [$r1, $r2], "threads": 1,
  "fp32_insns": [$(insns ours "$r1"), $(insns ours "$r2")], "fp16_insns": [$(insns ours16 "$r1"), $(insns ours16 "$r2")],
@@ -121,13 +127,10 @@ for r in "$r1" "$r2"; do
   pids=()
 done
 ours_per=$(per_run ours) ort_per=$(per_run ort)
-ratio=$(awk -v a="$ours_per" -v b="$ort_per" 'BEGIN { printf "%.3f", a / b }')
-verdict=$(awk -v r="$ratio" 'BEGIN { print (r <= 0.6 ? "met" : "NOT met") }')
+ratio=$(ratio_of "$ours_per" "$ort_per")
 
-printf '%-14s %16s %16s %18s\n' "runtime" "insns(R=$r1)" "insns(R=$r2)" "insns/inference"
-printf '%-14s %16s %16s %18s\n' "egopose" "$(insns ours "$r1")" "$(insns ours "$r2")" "$ours_per"
-printf '%-14s %16s %16s %18s\n' "onnxruntime" "$(insns ort "$r1")" "$(insns ort "$r2")" "$ort_per"
-echo "ratio egopose/onnxruntime: $ratio (target <= 0.6: $verdict; $(sed -n 's/^ort \([^:]*\):.*/ONNX Runtime \1/p' "$out/ort.$r2.log"), $((SECONDS - start)) s)"
+table runtime egopose ours onnxruntime ort
+echo "ratio egopose/onnxruntime: $ratio (target <= 0.6: $(verdict_of "$ratio"); $(sed -n 's/^ort \([^:]*\):.*/ONNX Runtime \1/p' "$out/ort.$r2.log"), $((SECONDS - start)) s)"
 cat >"$out/insn_bench.json" <<EOF
 {"model": "$model", "cpu": "$cpu", "runs": [$r1, $r2], "threads": 1,
  "egopose_insns": [$(insns ours "$r1"), $(insns ours "$r2")], "onnxruntime_insns": [$(insns ort "$r1"), $(insns ort "$r2")],
