@@ -39,16 +39,16 @@ if((EGP_BUILD_TESTS OR EGP_BUILD_BENCH OR EGP_BUILD_CONVERTER) AND NOT CMAKE_DIS
   # imgcodecs (PNG/JPEG for the CLI's overlays and picture frames) drags in dozens of image
   # libraries; setup_arm64.sh does not install its arm64 build, so a cross build goes without
   # the pictures (the CLI says so when asked for one) and the host build tests them.
+  # (Multiarch headers are shared, so the target's library decides; egp_find_library reuses the
+  # cached result.)
   if(CMAKE_CROSSCOMPILING)
-    find_path(opencv_imgcodecs_INCLUDE_DIR opencv2/imgcodecs.hpp PATH_SUFFIXES opencv4)
     find_library(opencv_imgcodecs_LIBRARY opencv_imgcodecs)
-    if(NOT opencv_imgcodecs_INCLUDE_DIR OR NOT opencv_imgcodecs_LIBRARY)
-      message(STATUS "egopose: no opencv_imgcodecs for the target: the CLI is built without overlays and picture frames")
-    endif()
   endif()
-  if(NOT CMAKE_CROSSCOMPILING OR (opencv_imgcodecs_INCLUDE_DIR AND opencv_imgcodecs_LIBRARY))
+  if(NOT CMAKE_CROSSCOMPILING OR opencv_imgcodecs_LIBRARY)
     egp_find_library(opencv_imgcodecs opencv2/imgcodecs.hpp opencv_imgcodecs opencv4)
     set_property(TARGET egp::opencv_imgcodecs APPEND PROPERTY INTERFACE_LINK_LIBRARIES egp::opencv_imgproc)
+  else()
+    message(STATUS "egopose: no opencv_imgcodecs for the target: the CLI is built without overlays and picture frames")
   endif()
 elseif(EGP_BUILD_TESTS OR EGP_BUILD_BENCH)
   message(FATAL_ERROR "egopose: the tests and benchmarks need OpenCV (its pre-processing is their reference); "
