@@ -178,6 +178,7 @@ Status Session::run() {
     if (profile_) op_ms_[i] += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   }
   if (half_boundary_) EGP_RETURN_IF_ERROR(half_boundary_->convert_outputs(pool));
+  yield_pool_workers(pool);
   parallel_regions_ += parallel_regions_started() - regions_before;
   // The first frame pays for cold caches and page faults: it would make its count look slow.
   if (runs_ > 1)

@@ -29,6 +29,13 @@ Status run_xnn_operator(xnn_operator_t op, pthreadpool_t pool) {
   return Status();
 }
 
+void yield_pool_workers(pthreadpool_t pool) {
+  if (!pool || pthreadpool_get_threads_count(pool) < 2) return;
+  ++regions_started;
+  pthreadpool_parallelize_1d(pool, [](void*, size_t) {}, nullptr, pthreadpool_get_threads_count(pool),
+                             PTHREADPOOL_FLAG_YIELD_WORKERS);
+}
+
 uint64_t parallel_regions_started() { return regions_started; }
 
 }  // namespace egp

@@ -50,11 +50,15 @@ struct OpContext {
 size_t tensor_elements(const fb::Tensor& t);
 int tensor_dim(const fb::Tensor& t, int i);
 
-// Every op sends the pool's workers to sleep when it ends instead of letting them spin for the
-// next op: pthreadpool spins a million pause instructions (tens of ms) first, and a spinning
-// worker without a core of its own, or on a core shared with other processes, starves the thread
-// that has the work (2 threads on a loaded 2-core machine were 10x slower than 1 thread).
-inline constexpr uint32_t kPoolFlags = PTHREADPOOL_FLAG_YIELD_WORKERS;
+// Within a frame the pool's workers spin between ops: a region that has to wake a sleeping worker
+// first costs a futex wake-up and a scheduler turn, and a frame has ~200 regions (yielding after
+// every op made 2 threads only 1.3x faster than 1 on two idle cores). The frame's end sends them
+// to sleep (yield_pool_workers): pthreadpool would otherwise spin a million pause instructions
+// (tens of ms) after the last op, starving an app's render thread on the same cores.
+inline constexpr uint32_t kPoolFlags = 0;
+
+// One empty region with PTHREADPOOL_FLAG_YIELD_WORKERS: the workers sleep until the next frame.
+void yield_pool_workers(pthreadpool_t pool);
 
 // Runs fn(context, begin, count) over [0, range) in tiles on the pool.
 void parallel_for(pthreadpool_t pool, size_t range, size_t tile, pthreadpool_task_1d_tile_1d_t fn, void* context);

@@ -19,9 +19,9 @@ struct ConvolutionSpec {
   fb::Activation activation;
 };
 
-// Creation flags of every XNNPACK operator: its runs pass PTHREADPOOL_FLAG_YIELD_WORKERS to the
-// pool, as our own ops do (kPoolFlags).
-inline constexpr uint32_t kXnnOperatorFlags = XNN_FLAG_YIELD_WORKERS;
+// Creation flags of every XNNPACK operator: no XNN_FLAG_YIELD_WORKERS, so its workers keep
+// spinning for the frame's next op, as with our own ops (kPoolFlags).
+inline constexpr uint32_t kXnnOperatorFlags = 0;
 
 Status create_xnn_convolution(const OpContext& ctx, const ConvolutionSpec& spec, std::unique_ptr<PreparedOp>* out);
 

@@ -1,5 +1,5 @@
 // Thread counts: the default is one thread per available core, a request for more starts no
-// worker without a core, and idle workers sleep rather than spin (spinning pool workers without a
+// worker without a core, and workers sleep between frames rather than spin (spinning pool workers without a
 // core of their own used to stall every op: 3 threads on 2 cores were 100x slower than 2).
 #include <doctest/doctest.h>
 
@@ -117,9 +117,10 @@ TEST_CASE("threads: the session counts the parallel regions of a frame") {
     INFO("threads " << session->threads());
     if (session->threads() == 1) {
       CHECK(session->parallel_regions_per_frame() == 0.0);
-    } else {  // 12 convolutions, each with its swish pass: one region each, or two
-      CHECK(session->parallel_regions_per_frame() >= 12.0);
-      CHECK(session->parallel_regions_per_frame() <= 24.0);
+    } else {  // 12 convolutions, each with its swish pass (one region each, or two), and the
+              // frame's end, which sends the workers to sleep
+      CHECK(session->parallel_regions_per_frame() >= 13.0);
+      CHECK(session->parallel_regions_per_frame() <= 25.0);
     }
   }
 }
@@ -178,7 +179,7 @@ TEST_CASE("threads: a request above the core count starts no thread without a co
   CHECK(process_threads() - before_pinned <= cores - 1);
 }
 
-TEST_CASE("threads: pool workers sleep after an op instead of spinning for the next") {
+TEST_CASE("threads: pool workers sleep after a frame instead of spinning for the next") {
   const std::vector<uint8_t> file = conv_stack_graph();
   std::unique_ptr<Model> model;
   REQUIRE(Model::load_buffer(file.data(), file.size(), &model).ok());
@@ -188,7 +189,7 @@ TEST_CASE("threads: pool workers sleep after an op instead of spinning for the n
   REQUIRE(Session::create(*model, options, &session).ok());
   REQUIRE(session->run().ok());
   // pthreadpool's default is a million pause instructions (tens of ms of CPU) before sleeping;
-  // with every op passing PTHREADPOOL_FLAG_YIELD_WORKERS the idle process uses next to none.
+  // the frame's last region passes PTHREADPOOL_FLAG_YIELD_WORKERS, so the idle process uses next to none.
   const double cpu0 = process_cpu_ms();
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
   const double idle_cpu_ms = process_cpu_ms() - cpu0;
