@@ -66,7 +66,11 @@ const HalfKernelTable& half_reference_kernel_table() { return kHalfRefTable; }
 
 const HalfKernelTable& best_half_kernel_table() {
 #if EGP_KERNELS_NEON
-  if (fp16_arithmetic_available()) return kHalfNeonTable;
+  // EGP_FORCE_ISA=scalar also picks the references here (fp32 arithmetic on fp16 storage): it
+  // separates our kernels' share of an fp16 session's error from XNNPACK's.
+  Isa forced;
+  const bool scalar_forced = parse_isa(std::getenv("EGP_FORCE_ISA"), &forced) && forced == Isa::kScalar;
+  if (fp16_arithmetic_available() && !scalar_forced) return kHalfNeonTable;
 #endif
   return kHalfRefTable;
 }

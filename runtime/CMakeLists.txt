@@ -35,6 +35,7 @@ add_library(egp_runtime STATIC
   ops/op_factories.cc
   ops/activation_pass.cc
   ops/xnn_convolution.cc
+  ops/output_convolution_f32.cc
   ops/pooling_ops.cc
   ops/elementwise_ops.cc
   ops/weighted_sum_op.cc

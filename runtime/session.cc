@@ -78,6 +78,7 @@ Session::~Session() {
   for (pthreadpool_t pool : pools_)
     if (pool) pthreadpool_destroy(pool);
   free_pages(arena_, arena_bytes_);
+  free_pages(scratch_, scratch_bytes_);
 }
 
 Status Session::create(const Model& model, const SessionOptions& options, std::unique_ptr<Session>* out) {
@@ -137,6 +138,15 @@ Status Session::create(const Model& model, const SessionOptions& options, std::u
     s->ops_.push_back(std::move(op));
     s->op_type_.push_back(static_cast<int>(ctx.op->params_type()));
     s->op_parallel_.push_back(op_cost(*ctx.op, g) >= kParallelCostThreshold);
+  }
+  size_t scratch_bytes = 0;
+  for (const auto& op : s->ops_) scratch_bytes = std::max(scratch_bytes, op->scratch_bytes());
+  if (scratch_bytes) {
+    s->scratch_ = allocate_pages(scratch_bytes, /*populate=*/true);
+    if (!s->scratch_) return Status(StatusCode::kOutOfMemory, "cannot allocate the ops' scratch of " + std::to_string(scratch_bytes) + " bytes");
+    s->scratch_bytes_ = scratch_bytes;
+    for (const auto& op : s->ops_)
+      if (op->scratch_bytes()) EGP_RETURN_IF_ERROR(op->bind_scratch(s->scratch_, creation_pool));
   }
   s->packed_weight_bytes_ = xnnpack_memory_stats().live_bytes - xnn_bytes_before;
   s->op_ms_.assign(s->ops_.size(), 0.0);

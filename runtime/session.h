@@ -78,7 +78,9 @@ class Session {
   // Index of the output with this ONNX name, or -1.
   int find_output(const std::string& name) const;
 
-  size_t arena_bytes() const { return arena_bytes_; }
+  // The tensors' arena plus the scratch block ops share while they run (fp16 sessions' output
+  // convolutions): all the activation memory the session holds.
+  size_t arena_bytes() const { return arena_bytes_ + scratch_bytes_; }
   size_t packed_weight_bytes() const { return packed_weight_bytes_; }
   size_t enabled_op_count() const { return ops_.size(); }
   // The most threads it runs on: SessionOptions::threads after effective_threads().
@@ -104,6 +106,8 @@ class Session {
   std::array<pthreadpool_t, ThreadChoice::kMaxCandidates> pools_{};
   float* arena_ = nullptr;
   size_t arena_bytes_ = 0;
+  void* scratch_ = nullptr;  // shared by the ops that ask for one (PreparedOp::scratch_bytes)
+  size_t scratch_bytes_ = 0;
   size_t packed_weight_bytes_ = 0;
   std::vector<std::unique_ptr<PreparedOp>> ops_;
   std::unique_ptr<HalfBoundary> half_boundary_;  // an fp16 session's fp32 input and outputs

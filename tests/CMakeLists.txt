@@ -244,10 +244,17 @@ ls '${EGP_CONVERTED_DIR}' | grep -c egp")
     add_test(NAME cortex_a76/kernels_f16 COMMAND egp_kernel_tests "--test-case=f16:*")
     set_tests_properties(cortex_a76/kernels_f16 PROPERTIES ENVIRONMENT "${EGP_A76_ENV}" LABELS cortex_a76)
     add_executable(egp_fp16_arithmetic_tests runtime/fp16_arithmetic_test.cc)
-    target_link_libraries(egp_fp16_arithmetic_tests PRIVATE egp_test_support egp_runtime)
+    target_link_libraries(egp_fp16_arithmetic_tests PRIVATE egp_test_support egp_runtime egp_platform)
     target_compile_definitions(egp_fp16_arithmetic_tests PRIVATE EGP_SHIPPED_MODEL="${PROJECT_SOURCE_DIR}/models/egopose_syndrill.egp")
+    # Rendered frames of the shipped model's data, by the host's Python renderer.
+    set(fp16_inputs ${CMAKE_BINARY_DIR}/fp16_rendered_inputs)
+    add_test(NAME render_fp16_inputs
+             COMMAND ${EGP_PYTHON} tools/syndrill/model_inputs.py --out ${fp16_inputs} --count 4 --size 128
+             WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    set_tests_properties(render_fp16_inputs PROPERTIES FIXTURES_SETUP fp16_rendered_inputs)
     add_test(NAME cortex_a76/fp16_shipped_model COMMAND egp_fp16_arithmetic_tests)
-    set_tests_properties(cortex_a76/fp16_shipped_model PROPERTIES ENVIRONMENT "${EGP_A76_ENV}" LABELS cortex_a76)
+    set_tests_properties(cortex_a76/fp16_shipped_model PROPERTIES ENVIRONMENT "EGP_FP16_INPUTS=${fp16_inputs};${EGP_A76_ENV}"
+                         FIXTURES_REQUIRED fp16_rendered_inputs LABELS cortex_a76)
     if(EGP_HOST_EGOPOSE)
       set(fp16_dir ${CMAKE_BINARY_DIR}/converted_models_fp16)
       add_test(NAME convert_test_models_fp16

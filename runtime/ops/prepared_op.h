@@ -23,6 +23,10 @@ class PreparedOp {
  public:
   virtual ~PreparedOp() = default;
   virtual Status run(pthreadpool_t threadpool) = 0;
+  // Working memory the op needs only while it runs: the session gives every such op the same
+  // block, as large as the largest request, through bind_scratch() after all ops are created.
+  virtual size_t scratch_bytes() const { return 0; }
+  virtual Status bind_scratch(void* /*scratch*/, pthreadpool_t /*threadpool*/) { return Status(); }
 };
 
 struct OpContext {

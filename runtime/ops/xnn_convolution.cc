@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "runtime/format/half_float.h"
+#include "runtime/ops/output_convolution_f32.h"
 
 namespace egp {
 namespace {
@@ -23,17 +24,6 @@ class XnnConvolutionOp final : public PreparedOp {
   ActivationPass activation_;
 };
 
-// XNNPACK's f32 operators read fp32 weights: a FLOAT32 buffer is passed as mapped; a FLOAT16
-// one is widened into `scratch`, which only has to live until the operator has packed it.
-const float* float_weights(const Model& model, int buffer, std::vector<float>* scratch) {
-  if (buffer < 0) return nullptr;
-  if (model.buffer_dtype(buffer) == fb::DataType::FLOAT32) return model.buffer_floats(buffer);
-  const uint8_t* halves = model.buffer_data(buffer);
-  scratch->resize(model.buffer_elements(buffer));
-  for (size_t i = 0; i < scratch->size(); ++i) (*scratch)[i] = half_bits_to_float(load_half_le(halves + 2 * i));
-  return scratch->data();
-}
-
 // XNNPACK's f16 operators read half weights and bias (or fp32 ones for both, with
 // XNN_FLAG_FP32_STATIC_WEIGHTS). A FLOAT16 buffer is passed as mapped; a FLOAT32 one beside a
 // FLOAT16 one (the converter never writes such a pair) is narrowed into `scratch`.
@@ -48,12 +38,22 @@ const void* half_weights(const Model& model, int buffer, std::vector<uint16_t>* 
 
 }  // namespace
 
+const float* float_weights(const Model& model, int buffer, std::vector<float>* scratch) {
+  if (buffer < 0) return nullptr;
+  if (model.buffer_dtype(buffer) == fb::DataType::FLOAT32) return model.buffer_floats(buffer);
+  const uint8_t* halves = model.buffer_data(buffer);
+  scratch->resize(model.buffer_elements(buffer));
+  for (size_t i = 0; i < scratch->size(); ++i) (*scratch)[i] = half_bits_to_float(load_half_le(halves + 2 * i));
+  return scratch->data();
+}
+
 Status xnn_check(xnn_status status, const OpContext& ctx, const char* call) {
   if (status == xnn_status_success) return Status();
   return internal_error(ctx.describe() + ": " + call + " failed with XNNPACK status " + std::to_string(status));
 }
 
 Status create_xnn_convolution(const OpContext& ctx, const ConvolutionSpec& s, std::unique_ptr<PreparedOp>* out) {
+  if (ctx.half && writes_graph_output(ctx)) return create_output_convolution_f32(ctx, s, out);
   const fb::Tensor& in = ctx.input_tensor(0);
   const fb::Tensor& outt = ctx.output_tensor();
   const size_t cin = static_cast<size_t>(tensor_dim(in, 3)), cout = static_cast<size_t>(tensor_dim(outt, 3));

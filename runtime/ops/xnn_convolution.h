@@ -5,6 +5,8 @@
 
 #include <xnnpack.h>
 
+#include <vector>
+
 #include "runtime/ops/activation_pass.h"
 #include "runtime/ops/prepared_op.h"
 
@@ -51,5 +53,10 @@ class XnnOperator {
 };
 
 Status xnn_check(xnn_status status, const OpContext& ctx, const char* call);
+
+// XNNPACK's f32 operators read fp32 weights: a FLOAT32 buffer is returned as mapped; a FLOAT16
+// one is widened into `scratch`, which only has to live until the operator has packed it.
+// nullptr for buffer -1 (no bias).
+const float* float_weights(const Model& model, int buffer, std::vector<float>* scratch);
 
 }  // namespace egp

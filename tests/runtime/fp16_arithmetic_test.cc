@@ -1,27 +1,34 @@
 // fp16 arithmetic on a CPU that has it (the arm64 suite runs this under qemu -cpu cortex-a76):
 // the shipped trained model (models/egopose_syndrill.egp, fp16 weights: the fp32 session widens
 // them at prepare) computed in fp16 against the same model computed in fp32 (which matches
-// PyTorch to 1e-4 elsewhere in the suite), on a photo-like input, per output relative to
-// max|fp32|. A trained network is the one whose accuracy matters: the seeded stand-ins of the
-// parity corpus amplify any rounding about 100x.
-// Measured under cortex-a76 over 5 random inputs: 2.7e-3 .. 1.7e-2 per output (typically
-// 3e-3 .. 7e-3; feat5 and classification are the worst). Most of it is XNNPACK's f16 GEMMs, which
-// accumulate in half (K up to 1152 in the backbone's 1x1 convs). The target was 5e-3;
-// the bound is the measured worst with margin.
+// PyTorch to 1e-4 elsewhere in the suite), per output relative to max|fp32|, on rendered frames
+// of the data it was trained for (EGP_FP16_INPUTS: tools/syndrill/model_inputs.py writes them).
+// A trained network is the one whose accuracy matters: the seeded stand-ins of the parity corpus
+// lose 2e-2..5e-2 to fp16 weights alone (tools/fp16_rounding_floor.py).
+// The heads (what the pose is decoded from) must stay within 5e-3: measured 1.2e-3..2.6e-3 over
+// 8 frames since their last convolutions accumulate in fp32 (runtime/ops/output_convolution_f32.h;
+// 3e-3..5.9e-3 before). The BiFPN features feat1..feat5 carry the half rounding of every op before
+// them: up to 2e-2 (feat5, a single 64-channel pixel at 128); fp16 storage between ops alone costs
+// feat5 6.3e-3 in PyTorch, so they get 3e-2.
 #include <doctest/doctest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 #include <string>
 #include <vector>
 
+#include "platform/npy_file.h"
 #include "runtime/session.h"
-#include "tests/support/test_random.h"
+#include "tests/support/egp_builder.h"
 
 namespace egp {
 namespace {
 
-constexpr double kTolerance = 2.5e-2;
+constexpr double kHeadTolerance = 5e-3;
+constexpr double kFeatureTolerance = 3e-2;
 
 std::unique_ptr<Session> make_session(const Model& model, Precision precision) {
   SessionOptions options;
@@ -34,65 +41,98 @@ std::unique_ptr<Session> make_session(const Model& model, Precision precision) {
   return s;
 }
 
-// A photo-like NHWC input: octaves of bilinearly upsampled noise (4..32 cells, halving weights),
-// each channel stretched to [0, 1] and ImageNet-normalised, as tools/model/sample_images.py
-// makes the exports' sample inputs. (White noise is far from what the trained network saw and
-// drives its activations into the hundreds.)
-std::vector<float> smooth_image(std::mt19937_64& rng, int size) {
-  const float kMean[3] = {0.485f, 0.456f, 0.406f}, kStd[3] = {0.229f, 0.224f, 0.225f};
-  std::vector<float> img(static_cast<size_t>(size) * static_cast<size_t>(size) * 3, 0.0f);
-  float weight = 1.0f;
-  for (int cells = 4; cells <= 32; cells *= 2, weight *= 0.5f) {
-    const std::vector<float> noise = test::random_floats(rng, static_cast<size_t>(cells * cells * 3), 0.0f, 1.0f);
-    auto at = [&](int cy, int cx, int c) { return noise[(static_cast<size_t>(cy) * static_cast<size_t>(cells) + static_cast<size_t>(cx)) * 3 + static_cast<size_t>(c)]; };
-    for (int y = 0; y < size; ++y) {
-      const float fy = std::min(std::max((y + 0.5f) * cells / size - 0.5f, 0.0f), cells - 1.0f);
-      const int y0 = static_cast<int>(fy), y1 = std::min(y0 + 1, cells - 1);
-      for (int x = 0; x < size; ++x) {
-        const float fx = std::min(std::max((x + 0.5f) * cells / size - 0.5f, 0.0f), cells - 1.0f);
-        const int x0 = static_cast<int>(fx), x1 = std::min(x0 + 1, cells - 1);
-        for (int c = 0; c < 3; ++c) {
-          const float top = at(y0, x0, c) + (fx - x0) * (at(y0, x1, c) - at(y0, x0, c));
-          const float bottom = at(y1, x0, c) + (fx - x0) * (at(y1, x1, c) - at(y1, x0, c));
-          img[(static_cast<size_t>(y) * static_cast<size_t>(size) + static_cast<size_t>(x)) * 3 + static_cast<size_t>(c)] +=
-              weight * (top + (fy - y0) * (bottom - top));
-        }
-      }
-    }
+// The rendered inputs: EGP_FP16_INPUTS/NNNN.input.npy, at least one.
+std::vector<NpyArray> rendered_inputs() {
+  const char* dir = std::getenv("EGP_FP16_INPUTS");
+  REQUIRE_MESSAGE(dir, "EGP_FP16_INPUTS is not set (the directory tools/syndrill/model_inputs.py writes)");
+  std::vector<NpyArray> inputs;
+  for (int i = 0;; ++i) {
+    char name[32];
+    std::snprintf(name, sizeof name, "/%04d.input.npy", i);
+    const std::string path = std::string(dir) + name;
+    if (!std::filesystem::exists(path)) break;
+    NpyArray a;
+    const Status st = read_npy(path, &a);
+    REQUIRE_MESSAGE(st.ok(), st.to_string());
+    inputs.push_back(std::move(a));
   }
-  for (int c = 0; c < 3; ++c) {
-    float lo = INFINITY, hi = -INFINITY;
-    for (size_t i = static_cast<size_t>(c); i < img.size(); i += 3) lo = std::min(lo, img[i]), hi = std::max(hi, img[i]);
-    for (size_t i = static_cast<size_t>(c); i < img.size(); i += 3) img[i] = ((img[i] - lo) / (hi - lo) - kMean[c]) / kStd[c];
-  }
-  return img;
+  REQUIRE_MESSAGE(!inputs.empty(), "no NNNN.input.npy in " << dir);
+  return inputs;
 }
 
-TEST_CASE("fp16 arithmetic: the shipped trained model stays within 2.5e-2 of its fp32 run per output") {
+TEST_CASE("fp16 arithmetic: the shipped trained model stays within 5e-3 of its fp32 run per head output") {
   REQUIRE_MESSAGE(fp16_arithmetic_supported(), "this CPU has no FP16 arithmetic: run under qemu -cpu cortex-a76");
   std::unique_ptr<Model> model;
   const Status st = Model::load_file(EGP_SHIPPED_MODEL, &model);
   REQUIRE_MESSAGE(st.ok(), st.to_string());
   std::unique_ptr<Session> fp32 = make_session(*model, Precision::kFp32);
   std::unique_ptr<Session> fp16 = make_session(*model, Precision::kFp16);
-  auto rng = test::make_rng(0xF16E);
-  const std::vector<float> input = smooth_image(rng, static_cast<int>(fp32->input().shape[1]));
-  REQUIRE(fp32->run(input.data(), input.size()).ok());
-  REQUIRE(fp16->run(input.data(), input.size()).ok());
   REQUIRE(fp16->output_count() == fp32->output_count());
-  for (size_t o = 0; o < fp32->output_count(); ++o) {
-    const TensorView& want = fp32->output(o);
-    const TensorView& got = fp16->output(o);
-    REQUIRE(got.elements == want.elements);
-    double max_ref = 0, max_err = 0;
-    for (size_t i = 0; i < want.elements; ++i) {
-      max_ref = std::max(max_ref, std::fabs(static_cast<double>(want.data[i])));
-      const double e = std::fabs(static_cast<double>(got.data[i]) - want.data[i]);
-      max_err = std::isnan(e) ? INFINITY : std::max(max_err, e);
+  const std::vector<NpyArray> inputs = rendered_inputs();
+  for (size_t f = 0; f < inputs.size(); ++f) {
+    const NpyArray& input = inputs[f];
+    REQUIRE(static_cast<size_t>(input.numel()) == fp32->input().elements);
+    REQUIRE(fp32->run(input.data.data(), input.data.size()).ok());
+    REQUIRE(fp16->run(input.data.data(), input.data.size()).ok());
+    for (size_t o = 0; o < fp32->output_count(); ++o) {
+      const TensorView& want = fp32->output(o);
+      const TensorView& got = fp16->output(o);
+      REQUIRE(got.elements == want.elements);
+      double max_ref = 0, max_err = 0;
+      for (size_t i = 0; i < want.elements; ++i) {
+        max_ref = std::max(max_ref, std::fabs(static_cast<double>(want.data[i])));
+        const double e = std::fabs(static_cast<double>(got.data[i]) - want.data[i]);
+        max_err = std::isnan(e) ? INFINITY : std::max(max_err, e);
+      }
+      const double tolerance = want.name.rfind("feat", 0) == 0 ? kFeatureTolerance : kHeadTolerance;
+      MESSAGE("frame " << f << " " << want.name << ": fp16 max|err| " << max_err << " = " << max_err / std::max(max_ref, 1e-30)
+                       << " of max|fp32| " << max_ref);
+      CHECK_MESSAGE(max_err <= tolerance * max_ref, "frame " << f << " " << want.name << ": fp16 max|err| " << max_err
+                                                             << " exceeds " << tolerance * max_ref);
     }
-    MESSAGE(want.name << ": fp16 max|err| " << max_err << " = " << max_err / std::max(max_ref, 1e-30) << " of max|fp32| " << max_ref);
-    CHECK_MESSAGE(max_err <= kTolerance * max_ref, want.name << ": fp16 max|err| " << max_err << " exceeds " << kTolerance * max_ref);
   }
+}
+
+// input [1,2,2,64] -> 1x1 conv 64->8 (weights 1) -> output, or, with `then_copy`, -> a second
+// 1x1 conv 8->8 (identity) -> output. Each pixel is (2048, 1, 1, ..., 1): the exact sum is 2111,
+// the nearest half 2112; a sum accumulated in half stays at 2048 (half spacing there is 2, so
+// every + 1 rounds back to even).
+std::vector<uint8_t> accumulation_graph(bool then_copy) {
+  test::EgpBuilder b;
+  const int in = b.add_tensor("input", {1, 2, 2, 64});
+  const int sum = b.add_tensor("sum", {1, 2, 2, 8});
+  const int w = b.add_buffer(std::vector<float>(8 * 64, 1.0f));
+  b.add_op(fb::OpParams::Conv2D, fb::CreateConv2D(b.fbb(), 1, 1, 1, 1, 0, 0, 0, 0, 1, w, -1).Union(), {in}, {sum}, "sum");
+  if (!then_copy) return b.finish({in}, {sum});
+  const int out = b.add_tensor("out", {1, 2, 2, 8});
+  std::vector<float> identity(8 * 8, 0.0f);
+  for (int i = 0; i < 8; ++i) identity[static_cast<size_t>(i * 8 + i)] = 1.0f;
+  b.add_op(fb::OpParams::Conv2D, fb::CreateConv2D(b.fbb(), 1, 1, 1, 1, 0, 0, 0, 0, 1, b.add_buffer(identity), -1).Union(),
+           {sum}, {out}, "copy");
+  return b.finish({in}, {out});
+}
+
+float accumulated_sum(bool then_copy) {
+  const std::vector<uint8_t> file = accumulation_graph(then_copy);
+  std::unique_ptr<Model> model;
+  REQUIRE(Model::load_buffer(file.data(), file.size(), &model).ok());
+  std::unique_ptr<Session> s = make_session(*model, Precision::kFp16);
+  std::vector<float> input(4 * 64, 1.0f);
+  for (size_t p = 0; p < 4; ++p) input[p * 64] = 2048.0f;
+  REQUIRE(s->run(input.data(), input.size()).ok());
+  const TensorView& out = s->output(0);
+  for (size_t i = 1; i < out.elements; ++i) REQUIRE(out.data[i] == out.data[0]);
+  return out.data[0];
+}
+
+TEST_CASE("fp16 arithmetic: convolutions that write an output accumulate in fp32") {
+  REQUIRE_MESSAGE(fp16_arithmetic_supported(), "this CPU has no FP16 arithmetic: run under qemu -cpu cortex-a76");
+  CHECK(accumulated_sum(false) == 2112.0f);
+  // The same conv inside the graph accumulates in half (XNNPACK's f16 GEMM): what the output
+  // convolutions avoid. If this one ever matches too, the GEMM changed, not the rule.
+  const float inside = accumulated_sum(true);
+  MESSAGE("the sum computed by an inner fp16 convolution: " << inside);
+  CHECK(inside < 2100.0f);
 }
 
 }  // namespace
