@@ -15,6 +15,8 @@ constexpr int kMaxRank = 6;
 constexpr int64_t kMaxTensorElements = int64_t{1} << 28;  // 1 GiB of floats: far above any real model
 constexpr int kMaxKernel = 16;
 constexpr int kMaxStride = 8;
+// Each multiple is one XNNPACK operator at prepare and one parallel region per frame.
+constexpr int kMaxDepthwiseMultiplier = 16;
 
 using Shape = std::vector<int64_t>;
 
@@ -276,12 +278,19 @@ class GraphChecker {
         const auto* p = op.params_as_DepthwiseConv2D();
         const Shape& in = in_shape(op, 0);
         EGP_RETURN_IF_ERROR(expect_nhwc(in, "input"));
+        const int64_t m = p->multiplier();
+        if (m < 1 || m > kMaxDepthwiseMultiplier)
+          return fail(op_name_ + ": multiplier " + std::to_string(m) + " is out of range 1.." + std::to_string(kMaxDepthwiseMultiplier));
+        if (m > 1 && g_.schema_version() < kSchemaVersionDepthwiseMultiplier)
+          return fail(op_name_ + ": multiplier " + std::to_string(m) + " needs schema_version " +
+                      std::to_string(kSchemaVersionDepthwiseMultiplier) + ", the file says " + std::to_string(g_.schema_version()));
         int64_t oh, ow;
         EGP_RETURN_IF_ERROR(check_window({p->kernel_h(), p->kernel_w(), p->stride_h(), p->stride_w(), p->pad_top(),
                                           p->pad_left(), p->pad_bottom(), p->pad_right()}, in, &oh, &ow));
-        EGP_RETURN_IF_ERROR(expect_shape(out_shape(op), {1, oh, ow, in[3]}, "output"));
-        EGP_RETURN_IF_ERROR(expect_buffer(p->weights(), in[3] * p->kernel_h() * p->kernel_w(), "weights"));
-        if (p->bias() != -1) EGP_RETURN_IF_ERROR(expect_buffer(p->bias(), in[3], "bias"));
+        const int64_t cout = in[3] * m;
+        EGP_RETURN_IF_ERROR(expect_shape(out_shape(op), {1, oh, ow, cout}, "output"));
+        EGP_RETURN_IF_ERROR(expect_buffer(p->weights(), cout * p->kernel_h() * p->kernel_w(), "weights"));
+        if (p->bias() != -1) EGP_RETURN_IF_ERROR(expect_buffer(p->bias(), cout, "bias"));
         return check_activation(p->activation());
       }
       case fb::OpParams::MaxPool2D: {

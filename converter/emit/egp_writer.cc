@@ -231,9 +231,11 @@ class Writer {
                      .Union();
       } else {
         type = fb::OpParams::DepthwiseConv2D;
+        const int64_t multiplier = node.attr_int("multiplier", 1);
         params = fb::CreateDepthwiseConv2D(fbb_, i32(k[0]), i32(k[1]), i32(s[0]), i32(s[1]), i32(p[0]), i32(p[1]), i32(p[2]),
-                                           i32(p[3]), weights, bias, act)
+                                           i32(p[3]), weights, bias, act, i32(multiplier))
                      .Union();
+        if (multiplier != 1) schema_version_ = std::max(schema_version_, kSchemaVersionDepthwiseMultiplier);
       }
     } else {
       for (ValueId in : node.inputs) {

@@ -28,6 +28,7 @@ std::string params_text(const Graph& graph, const Node& node) {
   if (node.has_attr("strides")) s += " s" + ints(node.attr_ints("strides"), 'x');
   if (node.has_attr("pads")) s += " pad(" + ints(node.attr_ints("pads"), ',') + ")";
   if (node.attr_int("groups", 1) != 1) s += " groups=" + std::to_string(node.attr_int("groups", 1));
+  if (node.attr_int("multiplier", 1) != 1) s += " multiplier=" + std::to_string(node.attr_int("multiplier", 1));
   if (node.is_egp(egp_op::kMaxPool2D)) {
     s += node.attr_int("pad_value", 0) == static_cast<int64_t>(PadValue::kZero) ? " pad_value=ZERO" : " pad_value=NEG_INF";
   }

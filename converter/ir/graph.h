@@ -49,6 +49,7 @@ enum class Domain { kOnnx, kEgp };
 // egp op types, spelled as in the schema's OpParams union.
 namespace egp_op {
 inline constexpr const char* kConv2D = "Conv2D";
+// int attribute "multiplier" (default 1): outputs per input channel, stored blocked (egp.fbs).
 inline constexpr const char* kDepthwiseConv2D = "DepthwiseConv2D";
 inline constexpr const char* kMaxPool2D = "MaxPool2D";
 inline constexpr const char* kGlobalAveragePool = "GlobalAveragePool";

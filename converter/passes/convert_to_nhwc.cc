@@ -1,6 +1,6 @@
 // NCHW -> NHWC relayout, the last pass before emission. Activations become [N,H,W,C]; graph
 // inputs and outputs remember the ONNX shape in onnx_shape. Conv weights OIHW become OHWI
-// ([out, kh, kw, in/groups]); depthwise [C,1,kh,kw] becomes [kh,kw,C]. Shared weights are
+// ([out, kh, kw, in/groups]); depthwise [C*m,1,kh,kw] becomes [kh,kw,C*m]. Shared weights are
 // transposed once.
 #include <map>
 
@@ -23,7 +23,7 @@ ValueId transposed_weights(Graph& graph, ValueId w, bool depthwise, std::map<Val
         for (int64_t x = 0; x < kw; ++x) {
           const float v = src.floats[((a * i + b) * kh + y) * kw + x];
           if (depthwise) {
-            dst[(y * kw + x) * o + a] = v;  // [kh, kw, C]
+            dst[(y * kw + x) * o + a] = v;  // [kh, kw, C*m]
           } else {
             dst[((a * kh + y) * kw + x) * i + b] = v;  // [O, kh, kw, I]
           }

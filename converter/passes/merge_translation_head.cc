@@ -6,10 +6,12 @@
 // the interleaved order, so translation_raw can be written directly by a single conv per level.
 //
 // The xy and z blocks have their own depthwise weights, so the pointwise inputs differ. The two
-// depthwise convs become one grouped Conv2D (groups = C, two outputs per group: channel 2c is
-// dw_xy's channel c, 2c+1 is dw_z's) and the merged pointwise reads those 2C channels with zero
-// weights where a row belongs to the other block. When the pointwise convs already share their
-// input (or the depthwise weights are identical) no grouped conv is needed.
+// depthwise convs become one DepthwiseConv2D with multiplier 2 and blocked output channels
+// (channel c is dw_xy's channel c, C + c is dw_z's), which the runtime runs as two XNNPACK
+// depthwise operators each writing its half of every pixel (a grouped conv with two outputs per
+// group would run as a per-group GEMM, ~10x slower). The merged pointwise reads those 2C channels
+// with zero weights where a row belongs to the other block. When the pointwise convs already share
+// their input (or the depthwise weights are identical) no merged depthwise is needed.
 #include <algorithm>
 #include <vector>
 
@@ -107,25 +109,24 @@ ValueId add_activation_value(Graph& graph, const std::string& hint, Shape shape)
   return graph.add_value(std::move(v));
 }
 
-Node make_conv(const std::string& name, std::vector<ValueId> inputs, ValueId output, std::vector<int64_t> kernel,
-               std::vector<int64_t> strides, std::vector<int64_t> pads, int64_t groups) {
+Node make_conv(const char* type, const std::string& name, std::vector<ValueId> inputs, ValueId output,
+               std::vector<int64_t> kernel, std::vector<int64_t> strides, std::vector<int64_t> pads) {
   Node n;
   n.name = name;
-  n.op_type = egp_op::kConv2D;
+  n.op_type = type;
   n.domain = Domain::kEgp;
   n.inputs = std::move(inputs);
   n.outputs = {output};
   n.set_ints("kernel", std::move(kernel));
   n.set_ints("strides", std::move(strides));
   n.set_ints("pads", std::move(pads));
-  n.set_int("groups", groups);
   n.set_activation(Activation::kNone);
   return n;
 }
 
-// The branches' depthwise convs as one grouped conv: output channel c*J + j is branch j's
-// depthwise channel c. Returns its output value.
-ValueId add_grouped_depthwise(Graph& graph, const std::vector<Branch>& branches, int64_t channels) {
+// The branches' depthwise convs as one with multiplier J, blocked: output channel j*C + c is
+// branch j's depthwise channel c. Returns its output value.
+ValueId add_merged_depthwise(Graph& graph, const std::vector<Branch>& branches, int64_t channels) {
   const int64_t parts = static_cast<int64_t>(branches.size());
   const Node& d0 = graph.node(branches[0].depthwise);
   const std::vector<int64_t> kernel = d0.attr_ints("kernel");
@@ -136,11 +137,9 @@ ValueId add_grouped_depthwise(Graph& graph, const std::vector<Branch>& branches,
   for (int64_t j = 0; j < parts; ++j) {
     const Node& d = graph.node(branches[j].depthwise);
     const TensorData& dw = *graph.value(d.inputs[1]).data;  // [C,1,kh,kw]
+    std::copy_n(dw.floats.begin(), channels * taps, w.begin() + j * channels * taps);
     const ValueId bias = optional_input(d, 2);
-    for (int64_t c = 0; c < channels; ++c) {
-      std::copy_n(&dw.floats[c * taps], taps, &w[(c * parts + j) * taps]);
-      if (bias != kNoValue) b[c * parts + j] = graph.value(bias).data->floats[c];
-    }
+    if (bias != kNoValue) std::copy_n(graph.value(bias).data->floats.begin(), channels, b.begin() + j * channels);
     any_bias |= bias != kNoValue;
   }
   const Shape d_out = graph.value(d0.outputs[0]).shape;  // copied: add_constant grows the value table
@@ -151,13 +150,15 @@ ValueId add_grouped_depthwise(Graph& graph, const std::vector<Branch>& branches,
       d0.inputs[0], graph.add_constant(wname, TensorData::from_floats({channels * parts, 1, kernel[0], kernel[1]}, std::move(w)))};
   if (any_bias) inputs.push_back(graph.add_constant(wname + "_bias", TensorData::from_floats({channels * parts}, std::move(b))));
   const ValueId out = add_activation_value(graph, hint, {1, channels * parts, d_out[2], d_out[3]});
-  graph.add_node(make_conv(name, std::move(inputs), out, kernel, strides, pads, channels));
+  Node n = make_conv(egp_op::kDepthwiseConv2D, name, std::move(inputs), out, kernel, strides, pads);
+  n.set_int("multiplier", parts);
+  graph.add_node(std::move(n));
   return out;
 }
 
 // The branches' pointwise convs as one: output row a*K + off_j + k is branch j's row a*k_j + k,
-// reading column c (shared input) or c*J + j (grouped depthwise output). Returns its output.
-ValueId add_merged_pointwise(Graph& graph, const std::vector<Branch>& branches, ValueId input, bool grouped,
+// reading column c (shared input) or j*C + c (merged depthwise output). Returns its output.
+ValueId add_merged_pointwise(Graph& graph, const std::vector<Branch>& branches, ValueId input, bool merged_depthwise,
                              int64_t channels, int64_t anchors) {
   const int64_t parts = static_cast<int64_t>(branches.size());
   int64_t total_k = 0;
@@ -166,7 +167,7 @@ ValueId add_merged_pointwise(Graph& graph, const std::vector<Branch>& branches, 
     k_offset.push_back(total_k);
     total_k += b.k;
   }
-  const int64_t in_channels = grouped ? channels * parts : channels;
+  const int64_t in_channels = merged_depthwise ? channels * parts : channels;
   const int64_t out_channels = anchors * total_k;
   std::vector<float> w(out_channels * in_channels, 0.0f);
   std::vector<float> b(out_channels, 0.0f);
@@ -179,7 +180,8 @@ ValueId add_merged_pointwise(Graph& graph, const std::vector<Branch>& branches, 
       for (int64_t k = 0; k < kj; ++k) {
         const int64_t row = a * total_k + k_offset[j] + k;
         const int64_t src = a * kj + k;
-        for (int64_t c = 0; c < channels; ++c) w[row * in_channels + (grouped ? c * parts + j : c)] = pw.floats[src * channels + c];
+        const int64_t column = merged_depthwise ? j * channels : 0;
+        for (int64_t c = 0; c < channels; ++c) w[row * in_channels + column + c] = pw.floats[src * channels + c];
         if (bias != kNoValue) b[row] = graph.value(bias).data->floats[src];
       }
     }
@@ -192,7 +194,9 @@ ValueId add_merged_pointwise(Graph& graph, const std::vector<Branch>& branches, 
                                  graph.add_constant(wname, TensorData::from_floats({out_channels, in_channels, 1, 1}, std::move(w))),
                                  graph.add_constant(wname + "_bias", TensorData::from_floats({out_channels}, std::move(b)))};
   const ValueId out = add_activation_value(graph, hint, {1, out_channels, p_out[2], p_out[3]});
-  graph.add_node(make_conv(name, std::move(inputs), out, {1, 1}, {1, 1}, {0, 0, 0, 0}, 1));
+  Node n = make_conv(egp_op::kConv2D, name, std::move(inputs), out, {1, 1}, {1, 1}, {0, 0, 0, 0});
+  n.set_int("groups", 1);
+  graph.add_node(std::move(n));
   return out;
 }
 
@@ -237,17 +241,17 @@ Status merge_translation_head(Graph& graph) {
     if (!ok) continue;
 
     // How the pointwise inputs come together: one shared value, identical depthwise convs (keep
-    // the first), or different ones (grouped conv).
+    // the first), or different ones (one depthwise with a multiplier).
     const ValueId first_in = graph.node(branches[0].pointwise).inputs[0];
     bool shared = true;
     for (const Branch& b : branches) shared &= graph.node(b.pointwise).inputs[0] == first_in;
-    bool grouped = false;
+    bool merge_depthwise = false;
     if (!shared) {
       if (!match_depthwise(graph, &branches)) continue;
       const Node& d0 = graph.node(branches[0].depthwise);
       for (const Branch& b : branches) {
         const Node& d = graph.node(b.depthwise);
-        grouped |= !same_constant(graph, d.inputs[1], d0.inputs[1]) ||
+        merge_depthwise |= !same_constant(graph, d.inputs[1], d0.inputs[1]) ||
                    !same_constant(graph, optional_input(d, 2), optional_input(d0, 2));
       }
     }
@@ -256,12 +260,12 @@ Status merge_translation_head(Graph& graph) {
     for (const Branch& b : branches) {
       for (int m : b.movement) graph.kill_node(m);
       graph.kill_node(b.pointwise);
-      if (grouped || (!shared && b.depthwise != branches[0].depthwise)) graph.kill_node(b.depthwise);
+      if (merge_depthwise || (!shared && b.depthwise != branches[0].depthwise)) graph.kill_node(b.depthwise);
     }
     graph.kill_node(cat);
     // Killed nodes stay readable until the pipeline compacts the graph.
-    const ValueId merged_in = grouped ? add_grouped_depthwise(graph, branches, channels) : first_in;
-    const ValueId merged = add_merged_pointwise(graph, branches, merged_in, grouped, channels, anchors);
+    const ValueId merged_in = merge_depthwise ? add_merged_depthwise(graph, branches, channels) : first_in;
+    const ValueId merged = add_merged_pointwise(graph, branches, merged_in, merge_depthwise, channels, anchors);
     add_flatten(graph, branches, merged, concat_out);
   }
   return Status::ok_status();

@@ -17,10 +17,11 @@ inline constexpr uint32_t kFileHeaderSize = 64;
 inline constexpr uint32_t kWeightsAlignment = 64;
 // Bumped when the schema gains fields a reader must understand. Writers stamp the lowest version
 // a file needs, so files without the newer ops stay readable by older runtimes (and unchanged).
-inline constexpr uint32_t kSchemaVersion = 3;
+inline constexpr uint32_t kSchemaVersion = 4;
 inline constexpr uint32_t kSchemaVersionBase = 1;         // every op up to WeightedSum
 inline constexpr uint32_t kSchemaVersionCopy = 2;         // adds Copy
 inline constexpr uint32_t kSchemaVersionHalfWeights = 3;  // adds FLOAT16 weight buffers
+inline constexpr uint32_t kSchemaVersionDepthwiseMultiplier = 4;  // adds DepthwiseConv2D.multiplier
 
 struct FileHeader {
   uint32_t header_size = kFileHeaderSize;

@@ -1,6 +1,6 @@
-// Dense and depthwise convolutions both run as one XNNPACK NHWC convolution operator, created
-// and set up once at prepare (weights are packed then), followed by our activation pass for the
-// activations XNNPACK cannot fuse (sigmoid, swish).
+// Dense and depthwise convolutions run as XNNPACK NHWC convolution operators (one, or one per
+// depthwise multiple), created and set up once at prepare (weights are packed then), followed by
+// our activation pass for the activations XNNPACK cannot fuse (sigmoid, swish).
 #pragma once
 
 #include <xnnpack.h>
@@ -15,6 +15,7 @@ struct ConvolutionSpec {
   int pad_top, pad_left, pad_bottom, pad_right;
   int groups;
   bool depthwise;
+  int multiplier;  // depthwise outputs per input channel (1 for dense)
   int weights, bias;  // buffer indices (bias -1 = none)
   fb::Activation activation;
 };

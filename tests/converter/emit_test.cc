@@ -29,14 +29,22 @@ std::vector<uint8_t> convert_to_bytes(const std::string& path, ConvertReport* re
   return bytes;
 }
 
-TEST_CASE("emit: a graph with a Copy op is stamped with the schema version that added it") {
-  ConvertReport report;
-  const std::vector<uint8_t> file = convert_to_bytes(pass_model("tiny_head_general_op13"), &report);
-  REQUIRE(report.egp_op_counts.count("Copy") == 1);
+// The schema version in the header and in the flatbuffer of a converted pass model.
+uint32_t stamped_version(const std::string& model, ConvertReport* report) {
+  const std::vector<uint8_t> file = convert_to_bytes(pass_model(model), report);
   FileHeader h;
   REQUIRE(decode_file_header(file.data(), file.size(), &h));
-  CHECK(h.schema_version == kSchemaVersionCopy);
-  CHECK(fb::GetModel(file.data() + h.graph_offset)->schema_version() == kSchemaVersionCopy);
+  CHECK(fb::GetModel(file.data() + h.graph_offset)->schema_version() == h.schema_version);
+  return h.schema_version;
+}
+
+TEST_CASE("emit: a file is stamped with the lowest schema version that has every op it uses") {
+  ConvertReport copy, plain;
+  CHECK(stamped_version("tiny_head_general_op13", &copy) == kSchemaVersionCopy);
+  CHECK(copy.egp_op_counts.count("Copy") == 1);
+  // Only the first ops (a depthwise of multiplier 1 among them): older runtimes read it.
+  CHECK(stamped_version("se_block_op13", &plain) == kSchemaVersionBase);
+  CHECK(plain.egp_op_counts.count("DepthwiseConv2D") == 1);
 }
 
 TEST_CASE("emit: header, verified flatbuffer, aligned weights segment") {
@@ -45,8 +53,8 @@ TEST_CASE("emit: header, verified flatbuffer, aligned weights segment") {
   FileHeader h;
   REQUIRE(decode_file_header(file.data(), file.size(), &h));
   CHECK(h.header_size == kFileHeaderSize);
-  // Without a Copy op the file keeps the version older runtimes read.
-  CHECK(h.schema_version == kSchemaVersionBase);
+  // The merged translation depthwise (multiplier 2) needs the version that added the field.
+  CHECK(h.schema_version == kSchemaVersionDepthwiseMultiplier);
   CHECK(h.graph_offset == kFileHeaderSize);
   CHECK(h.weights_offset % kWeightsAlignment == 0);
   CHECK(h.weights_offset >= h.graph_offset + h.graph_size);
@@ -54,7 +62,7 @@ TEST_CASE("emit: header, verified flatbuffer, aligned weights segment") {
   flatbuffers::Verifier verifier(file.data() + h.graph_offset, h.graph_size);
   REQUIRE(fb::VerifyModelBuffer(verifier));
   const fb::Model* model = fb::GetModel(file.data() + h.graph_offset);
-  CHECK(model->schema_version() == kSchemaVersionBase);
+  CHECK(model->schema_version() == kSchemaVersionDepthwiseMultiplier);
   CHECK(model->producer()->str().find("egopose convert") == 0);
   for (const fb::Buffer* b : *model->buffers()) {
     CHECK(b->offset() % kWeightsAlignment == 0);
@@ -111,8 +119,8 @@ TEST_CASE("emit: weights shared by the levels are stored once") {
       distinct.insert(op->params_as_DepthwiseConv2D()->weights());
     }
   }
-  CHECK(references == 4);
-  CHECK(distinct.size() == 2);  // box and class depthwise, shared by both levels
+  CHECK(references == 6);
+  CHECK(distinct.size() == 3);  // box, class and merged translation depthwise, shared by both levels
   CHECK(report.deduplicated_buffers > 0);
   CHECK(report.buffer_count == static_cast<int>(model->buffers()->size()));
 }
@@ -125,10 +133,10 @@ TEST_CASE("emit: --precision fp16 stores every buffer as halves of the fp32 valu
   FileHeader h32, h16;
   REQUIRE(decode_file_header(f32.data(), f32.size(), &h32));
   REQUIRE(decode_file_header(f16.data(), f16.size(), &h16));
-  CHECK(h16.schema_version == kSchemaVersionHalfWeights);
+  CHECK(h16.schema_version == kSchemaVersionDepthwiseMultiplier);  // FLOAT16 buffers and the merged translation depthwise
   const fb::Model* m32 = fb::GetModel(f32.data() + h32.graph_offset);
   const fb::Model* m16 = fb::GetModel(f16.data() + h16.graph_offset);
-  CHECK(m16->schema_version() == kSchemaVersionHalfWeights);
+  CHECK(m16->schema_version() == kSchemaVersionDepthwiseMultiplier);
   // The same ops and buffers (deduplication sees the same repeats), each element the rounded half.
   REQUIRE(m16->buffers()->size() == m32->buffers()->size());
   CHECK(r16.deduplicated_buffers == r32.deduplicated_buffers);

@@ -52,38 +52,56 @@ TEST_CASE("merge_translation_head: xy (18) and z (9) become one 27-channel conv 
     CAPTURE(name);
     Graph graph;
     REQUIRE(load_graph(pass_model(name), "merge_translation_head", &graph).ok());
-    int merged = 0, grouped = 0;
+    int merged = 0, merged_depthwise = 0;
     for (int n = 0; n < graph.node_count(); ++n) {
       const Node& node = graph.node(n);
-      if (!node.is_egp(convert::egp_op::kConv2D)) continue;
+      if (node.dead) continue;
       const Shape& out = graph.value(node.outputs[0]).shape;
-      if (out[1] == 27) {
-        ++merged;
-        CHECK(graph.value(node.inputs[1]).shape == Shape{27, 16, 1, 1});
+      if (node.is_egp(convert::egp_op::kConv2D)) {
+        CHECK(node.attr_int("groups", 1) == 1);  // no grouped conv is left
+        if (out[1] == 27) {
+          ++merged;
+          CHECK(graph.value(node.inputs[1]).shape == Shape{27, 16, 1, 1});
+          // It reads the merged depthwise, and is its only reader.
+          const int producer = graph.producer(node.inputs[0]);
+          REQUIRE(producer >= 0);
+          CHECK(graph.node(producer).attr_int("multiplier", 1) == 2);
+          CHECK(graph.consumers(node.inputs[0]) == std::vector<int>{n});
+        }
       }
-      if (node.attr_int("groups", 1) == 8) {
-        ++grouped;  // the two depthwise convs, two outputs per group
+      if (node.is_egp(convert::egp_op::kDepthwiseConv2D) && node.attr_int("multiplier", 1) == 2) {
+        ++merged_depthwise;  // xy's and z's depthwise, blocked
         CHECK(out[1] == 16);
+        CHECK(graph.value(node.inputs[0]).shape[1] == 8);
         CHECK(graph.value(node.inputs[1]).shape == Shape{16, 1, 3, 3});
       }
     }
     CHECK(merged == 2);
-    CHECK(grouped == 2);
-    // Per level: box dw+pw, class dw+pw, translation grouped+merged; plus the two level convs.
-    CHECK(count_ops(graph, "egp.Conv2D") + count_ops(graph, "egp.DepthwiseConv2D") == 14);
+    CHECK(merged_depthwise == 2);
+    // Per level: box dw+pw, class dw+pw, translation merged dw+pw; plus the two level convs.
+    CHECK(count_ops(graph, "egp.Conv2D") == 8);
+    CHECK(count_ops(graph, "egp.DepthwiseConv2D") == 6);
   }
 }
 
-TEST_CASE("merge_translation_head: pointwise convs on a shared input merge with rows interleaved per anchor") {
-  // x -> pw_xy (18 ch) / pw_z (9 ch) -> Transpose -> Reshape [1,-1,2] / [1,-1,1] -> Concat(axis 2).
+// x -> [dw_xy] -> pw_xy (18 ch) / [dw_z] -> pw_z (9 ch) -> Transpose -> Reshape [1,-1,2] / [1,-1,1]
+// -> Concat(axis 2), with distinct recognisable weights; the depthwise convs (xy's with a bias,
+// z's without) only when `depthwise`.
+struct HeadGraph {
   Graph g;
+  ValueId x;
+  std::vector<float> wxy, wz, bxy, bz, dxy, dz, dbxy;
+};
+
+void make_head_graph(bool depthwise, HeadGraph* h) {
+  Graph& g = h->g;
   g.opset = 13;
   convert::Value xv;
   xv.name = "x";
   xv.shape = {1, 4, 2, 2};
   xv.has_shape = true;
-  const ValueId x = g.add_value(xv);
-  g.inputs = {x};
+  h->x = g.add_value(xv);
+  g.inputs = {h->x};
   auto add = [&](const std::string& type, std::vector<ValueId> in, const std::string& out) {
     Node n;
     n.name = "/" + out;
@@ -95,16 +113,34 @@ TEST_CASE("merge_translation_head: pointwise convs on a shared input merge with 
     const int index = g.add_node(std::move(n));
     return index;
   };
-  std::vector<float> wxy(18 * 4), wz(9 * 4), bxy(18), bz(9);
-  for (size_t i = 0; i < wxy.size(); ++i) wxy[i] = static_cast<float>(i);
-  for (size_t i = 0; i < wz.size(); ++i) wz[i] = 1000.0f + static_cast<float>(i);
-  for (size_t i = 0; i < bxy.size(); ++i) bxy[i] = static_cast<float>(i);
-  for (size_t i = 0; i < bz.size(); ++i) bz[i] = 100.0f + static_cast<float>(i);
+  auto filled = [](size_t n, float base) {
+    std::vector<float> v(n);
+    for (size_t i = 0; i < n; ++i) v[i] = base + static_cast<float>(i);
+    return v;
+  };
+  h->wxy = filled(18 * 4, 0.0f);
+  h->wz = filled(9 * 4, 1000.0f);
+  h->bxy = filled(18, 0.0f);
+  h->bz = filled(9, 100.0f);
+  h->dxy = filled(4 * 9, 2000.0f);
+  h->dz = filled(4 * 9, 3000.0f);
+  h->dbxy = filled(4, 4000.0f);
   auto constant = [&](const std::string& name, Shape dims, std::vector<float> v) {
     return g.add_constant(name, convert::TensorData::from_floats(std::move(dims), std::move(v)));
   };
-  const int pxy = add("Conv", {x, constant("wxy", {18, 4, 1, 1}, wxy), constant("bxy", {18}, bxy)}, "pxy");
-  const int pz = add("Conv", {x, constant("wz", {9, 4, 1, 1}, wz), constant("bz", {9}, bz)}, "pz");
+  ValueId in_xy = h->x, in_z = h->x;
+  if (depthwise) {
+    const int dxy = add("Conv", {h->x, constant("dxy", {4, 1, 3, 3}, h->dxy), constant("dbxy", {4}, h->dbxy)}, "dxy");
+    const int dz = add("Conv", {h->x, constant("dz", {4, 1, 3, 3}, h->dz)}, "dz");
+    for (int d : {dxy, dz}) {
+      g.mutable_node(d).set_int("group", 4);
+      g.mutable_node(d).set_ints("pads", {1, 1, 1, 1});
+    }
+    in_xy = g.node(dxy).outputs[0];
+    in_z = g.node(dz).outputs[0];
+  }
+  const int pxy = add("Conv", {in_xy, constant("wxy", {18, 4, 1, 1}, h->wxy), constant("bxy", {18}, h->bxy)}, "pxy");
+  const int pz = add("Conv", {in_z, constant("wz", {9, 4, 1, 1}, h->wz), constant("bz", {9}, h->bz)}, "pz");
   std::vector<ValueId> parts;
   for (auto [conv, k] : std::vector<std::pair<int, int64_t>>{{pxy, 2}, {pz, 1}}) {
     const int t = add("Transpose", {g.node(conv).outputs[0]}, g.value(g.node(conv).outputs[0]).name + "_t");
@@ -119,28 +155,79 @@ TEST_CASE("merge_translation_head: pointwise convs on a shared input merge with 
   REQUIRE(convert::lower_layer_ops(g).ok());
   REQUIRE(convert::merge_translation_head(g).ok());
   REQUIRE(g.sort_topologically().ok());
-  REQUIRE(count_ops(g, "egp.Conv2D") == 1);
-  const Node* merged = nullptr;
+}
+
+const Node& only_live(const Graph& g, const char* egp_type) {
+  const Node* found = nullptr;
   for (int n = 0; n < g.node_count(); ++n) {
-    if (g.node(n).is_egp(convert::egp_op::kConv2D)) merged = &g.node(n);
+    if (!g.node(n).dead && g.node(n).is_egp(egp_type)) found = &g.node(n);
   }
-  REQUIRE(merged != nullptr);
-  CHECK(merged->inputs[0] == x);
-  const convert::TensorData& w = *g.value(merged->inputs[1]).data;
-  const convert::TensorData& b = *g.value(merged->inputs[2]).data;
+  REQUIRE(found != nullptr);
+  REQUIRE(count_ops(g, std::string("egp.") + egp_type) == 1);
+  return *found;
+}
+
+TEST_CASE("merge_translation_head: pointwise convs on a shared input merge with rows interleaved per anchor") {
+  HeadGraph h;
+  make_head_graph(false, &h);
+  const Graph& g = h.g;
+  const Node& merged = only_live(g, convert::egp_op::kConv2D);
+  CHECK(merged.inputs[0] == h.x);
+  const convert::TensorData& w = *g.value(merged.inputs[1]).data;
+  const convert::TensorData& b = *g.value(merged.inputs[2]).data;
   REQUIRE(w.dims == Shape{27, 4, 1, 1});
   for (int a = 0; a < 9; ++a) {
     for (int c = 0; c < 4; ++c) {
-      CHECK(w.floats[(a * 3 + 0) * 4 + c] == wxy[(a * 2 + 0) * 4 + c]);
-      CHECK(w.floats[(a * 3 + 1) * 4 + c] == wxy[(a * 2 + 1) * 4 + c]);
-      CHECK(w.floats[(a * 3 + 2) * 4 + c] == wz[a * 4 + c]);
+      CHECK(w.floats[(a * 3 + 0) * 4 + c] == h.wxy[(a * 2 + 0) * 4 + c]);
+      CHECK(w.floats[(a * 3 + 1) * 4 + c] == h.wxy[(a * 2 + 1) * 4 + c]);
+      CHECK(w.floats[(a * 3 + 2) * 4 + c] == h.wz[a * 4 + c]);
     }
-    CHECK(b.floats[a * 3 + 0] == bxy[a * 2]);
-    CHECK(b.floats[a * 3 + 1] == bxy[a * 2 + 1]);
-    CHECK(b.floats[a * 3 + 2] == bz[a]);
+    CHECK(b.floats[a * 3 + 0] == h.bxy[a * 2]);
+    CHECK(b.floats[a * 3 + 1] == h.bxy[a * 2 + 1]);
+    CHECK(b.floats[a * 3 + 2] == h.bz[a]);
   }
   CHECK(g.value(g.outputs[0]).shape == Shape{1, 36, 3});
   CHECK(count_onnx(g, {"Concat"}) == 0);
+}
+
+TEST_CASE("merge_translation_head: different depthwise convs become one with multiplier 2, blocked, and the pointwise reads it") {
+  HeadGraph h;
+  make_head_graph(true, &h);
+  const Graph& g = h.g;
+  const Node& dw = only_live(g, convert::egp_op::kDepthwiseConv2D);
+  const Node& pw = only_live(g, convert::egp_op::kConv2D);
+  CHECK(dw.inputs[0] == h.x);
+  CHECK(dw.attr_int("multiplier", 1) == 2);
+  CHECK(dw.attr_ints("pads") == std::vector<int64_t>{1, 1, 1, 1});
+  CHECK(g.value(dw.outputs[0]).shape == Shape{1, 8, 2, 2});
+  // Channel j*4 + c is branch j's channel c: xy's four, then z's four (its missing bias is 0).
+  const convert::TensorData& dwt = *g.value(dw.inputs[1]).data;
+  REQUIRE(dwt.dims == Shape{8, 1, 3, 3});
+  for (int c = 0; c < 4; ++c) {
+    for (int t = 0; t < 9; ++t) {
+      CHECK(dwt.floats[c * 9 + t] == h.dxy[c * 9 + t]);
+      CHECK(dwt.floats[(4 + c) * 9 + t] == h.dz[c * 9 + t]);
+    }
+  }
+  REQUIRE(dw.inputs.size() == 3);
+  const convert::TensorData& dwb = *g.value(dw.inputs[2]).data;
+  CHECK(dwb.floats == std::vector<float>{4000, 4001, 4002, 4003, 0, 0, 0, 0});
+  // The pointwise: rows interleaved per anchor, xy rows reading columns 0..3, z rows 4..7.
+  CHECK(pw.inputs[0] == dw.outputs[0]);
+  CHECK(g.consumers(dw.outputs[0]) == std::vector<int>{g.producer(pw.outputs[0])});
+  const convert::TensorData& w = *g.value(pw.inputs[1]).data;
+  REQUIRE(w.dims == Shape{27, 8, 1, 1});
+  for (int a = 0; a < 9; ++a) {
+    for (int c = 0; c < 4; ++c) {
+      for (int k = 0; k < 2; ++k) {
+        CHECK(w.floats[(a * 3 + k) * 8 + c] == h.wxy[(a * 2 + k) * 4 + c]);
+        CHECK(w.floats[(a * 3 + k) * 8 + 4 + c] == 0.0f);
+      }
+      CHECK(w.floats[(a * 3 + 2) * 8 + c] == 0.0f);
+      CHECK(w.floats[(a * 3 + 2) * 8 + 4 + c] == h.wz[a * 4 + c]);
+    }
+  }
+  CHECK(g.value(g.outputs[0]).shape == Shape{1, 36, 3});
 }
 
 TEST_CASE("head_output_views: level convs write straight into their slice of the flat outputs") {

@@ -17,9 +17,9 @@ const std::vector<std::string> kOutputs = {"feat1", "feat2", "feat3", "feat4", "
                                            "classification", "rotation", "translation_raw", "hand"};
 
 // What every export of the network becomes: 344 convs minus 2 per level for the translation
-// merge, all swishes fused, the 24 BiFPN fusions with their 12 upsamples and 12 pools absorbed;
+// merge (its depthwise pair is one DepthwiseConv2D with multiplier 2), all swishes fused, the 24 BiFPN fusions with their 12 upsamples and 12 pools absorbed;
 // the two max-pools left are P6_in and P7_in, which have three readers each.
-const std::map<std::string, int> kEgpCounts = {{"Add", 9},           {"Conv2D", 199}, {"DepthwiseConv2D", 135},
+const std::map<std::string, int> kEgpCounts = {{"Add", 9},           {"Conv2D", 194}, {"DepthwiseConv2D", 140},
                                                {"GlobalAveragePool", 16}, {"MaxPool2D", 2}, {"Mul", 16},
                                                {"WeightedSum", 24}};
 

@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
   write(argv[1], "conv_swish_pool", egp::test::conv_swish_pool_graph());
   write(argv[1], "se_block", egp::test::se_block_graph());
   write(argv[1], "fusion", egp::test::fusion_graph());
+  write(argv[1], "depthwise_multiplier", egp::test::depthwise_multiplier_graph());
   write(argv[1], "unnamed_output", egp::test::unnamed_output_graph());
   return 0;
 }

@@ -34,6 +34,7 @@ TEST_CASE("run() allocates nothing, at 1 and 2 threads") {
     check_no_allocation(test::conv_swish_pool_graph(), threads);
     check_no_allocation(test::se_block_graph(), threads);
     check_no_allocation(test::fusion_graph(), threads);
+    check_no_allocation(test::depthwise_multiplier_graph(), threads);
   }
 }
 

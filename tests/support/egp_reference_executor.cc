@@ -141,7 +141,8 @@ Status ReferenceExecutor::validate() {
       }
       case fb::OpParams::DepthwiseConv2D: {
         const fb::DepthwiseConv2D* p = op->params_as_DepthwiseConv2D();
-        if (n_in != 1 || in_shape(0)->size() != 4 || os->size() != 4 || os->Get(3) != in_shape(0)->Get(3)) {
+        if (n_in != 1 || in_shape(0)->size() != 4 || os->size() != 4 || p->multiplier() < 1 ||
+            os->Get(3) != int64_t{in_shape(0)->Get(3)} * p->multiplier()) {
           return bad("DepthwiseConv2D shapes");
         }
         if (buffer_floats(p->weights()) != int64_t{p->kernel_h()} * p->kernel_w() * os->Get(3)) return bad("dw weights size");
@@ -344,7 +345,8 @@ Status ReferenceExecutor::run_op(int index) {
               for (int64_t kx = 0; kx < p->kernel_w(); ++kx) {
                 const int64_t ix = ox * p->stride_w() - p->pad_left() + kx;
                 if (ix < 0 || ix >= x.w) continue;
-                sum += static_cast<double>(in[(iy * x.w + ix) * x.c + c]) * w[(ky * p->kernel_w() + kx) * o.c + c];
+                // Blocked channels: output c reads input channel c % C.
+                sum += static_cast<double>(in[(iy * x.w + ix) * x.c + c % x.c]) * w[(ky * p->kernel_w() + kx) * o.c + c];
               }
             }
             out[(oy * o.w + ox) * o.c + c] = static_cast<float>(activate(sum, p->activation()));

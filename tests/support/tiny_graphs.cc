@@ -52,6 +52,21 @@ std::vector<uint8_t> se_block_graph() {
   return b.finish({in}, {o});
 }
 
+std::vector<uint8_t> depthwise_multiplier_graph() {
+  EgpBuilder b;
+  const int in = b.add_tensor("input", {1, 6, 7, 5}, {1, 5, 6, 7});
+  const int dw = b.add_tensor("dw", {1, 3, 4, 10});
+  const int o = b.add_tensor("out", {1, 3, 4, 3});
+  const int wd = b.add_buffer(ramp(9 * 10, 0.2f));
+  const int bd = b.add_buffer(ramp(10, 0.1f));
+  const int wp = b.add_buffer(ramp(3 * 10, 0.5f));
+  b.add_op(fb::OpParams::DepthwiseConv2D,
+           fb::CreateDepthwiseConv2D(b.fbb(), 3, 3, 2, 2, 0, 1, 1, 1, wd, bd, fb::Activation::NONE, 2).Union(), {in}, {dw},
+           "dw_x2");
+  b.add_op(fb::OpParams::Conv2D, fb::CreateConv2D(b.fbb(), 1, 1, 1, 1, 0, 0, 0, 0, 1, wp, -1).Union(), {dw}, {o}, "pw");
+  return b.finish({in}, {o});
+}
+
 std::vector<uint8_t> fusion_graph() {
   EgpBuilder b;
   const int in = b.add_tensor("input", {1, 4, 4, 2}, {1, 2, 4, 4});

@@ -10,6 +10,9 @@ namespace egp::test {
 std::vector<uint8_t> conv_swish_pool_graph();
 // depthwise 3x3 -> SE (global average pool, 1x1 conv + sigmoid, channel scale) -> residual add.
 std::vector<uint8_t> se_block_graph();
+// depthwise 3x3/2 with multiplier 2 (blocked outputs, bias, SAME pads 0,1,1,1) -> pointwise
+// 1x1 conv reading both multiples, as the converter merges the translation head.
+std::vector<uint8_t> depthwise_multiplier_graph();
 // max-pool, upsample, swish, sigmoid -> weighted sum (identity + upsample2x + maxpool3x3s2, swish) and a head conv writing
 // into a view of a flat output; also a -inf padded max-pool and a same-shape multiply.
 std::vector<uint8_t> fusion_graph();
