@@ -252,7 +252,7 @@ Status merge_translation_head(Graph& graph) {
       for (const Branch& b : branches) {
         const Node& d = graph.node(b.depthwise);
         merge_depthwise |= !same_constant(graph, d.inputs[1], d0.inputs[1]) ||
-                   !same_constant(graph, optional_input(d, 2), optional_input(d0, 2));
+                           !same_constant(graph, optional_input(d, 2), optional_input(d0, 2));
       }
     }
     const int64_t channels = graph.value(first_in).shape[1];
