@@ -239,9 +239,12 @@ TEST_CASE("depthwise multiplier: each multiple is one parallel region") {
     const Run two = run_session(depthwise_file(cv), 2, Precision::kFp32, input);
     CAPTURE(m);
     CHECK(one.regions == 0.0);
-    REQUIRE(two.threads == 2);
-    // m operators, and the frame's end sending the workers to sleep.
-    CHECK(two.regions == static_cast<double>(m + 1));
+    if (two.threads == 1) {  // a one-core machine caps the request
+      MESSAGE("one core only: the session runs on the caller's thread");
+      CHECK(two.regions == 0.0);
+    } else {  // m operators, and the frame's end sending the workers to sleep
+      CHECK(two.regions == static_cast<double>(m + 1));
+    }
   }
 }
 
