@@ -12,6 +12,7 @@ namespace egp {
 
 // True when the op's output is a graph output or a view of one.
 bool writes_graph_output(const OpContext& ctx);
+// A dense (or grouped) convolution; not depthwise.
 Status create_output_convolution_f32(const OpContext& ctx, const ConvolutionSpec& spec, std::unique_ptr<PreparedOp>* out);
 
 }  // namespace egp

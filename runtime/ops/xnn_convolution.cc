@@ -68,7 +68,8 @@ Status xnn_check(xnn_status status, const OpContext& ctx, const char* call) {
 }
 
 Status create_xnn_convolution(const OpContext& ctx, const ConvolutionSpec& s, std::unique_ptr<PreparedOp>* out) {
-  if (ctx.half && writes_graph_output(ctx)) return create_output_convolution_f32(ctx, s, out);
+  // A depthwise conv sums only its kernel's taps: half accumulation costs it little.
+  if (ctx.half && !s.depthwise && writes_graph_output(ctx)) return create_output_convolution_f32(ctx, s, out);
   const fb::Tensor& in = ctx.input_tensor(0);
   const fb::Tensor& outt = ctx.output_tensor();
   const size_t cin = static_cast<size_t>(tensor_dim(in, 3)), cout = static_cast<size_t>(tensor_dim(outt, 3));
