@@ -5,6 +5,7 @@
 
 #include <cstddef>
 
+#include "kernels/internal/exp_constants.h"
 #include "kernels/internal/window.h"
 #include "kernels/maxpool2d_zero/maxpool2d_zero.h"
 #include "kernels/weighted_sum/weighted_sum.h"
@@ -30,12 +31,16 @@ struct FusePlan {
 };
 
 // Per-output-row state of each input: its first row read, and for the pool the rows of the window.
-struct FuseRow {
-  const float* row[kMaxWeightedSumInputs];
+// Element is float, or uint16_t for the fp16 twin.
+template <typename Element>
+struct FuseRowOf {
+  const Element* row[kMaxWeightedSumInputs];
   WindowSpan wy[kMaxWeightedSumInputs];
 };
+using FuseRow = FuseRowOf<float>;
 
-static inline FusePlan make_fuse_plan(const WeightedSumParams& p) {
+template <typename Element>
+static inline FusePlan make_fuse_plan(const WeightedSumParamsOf<Element>& p) {
   FusePlan plan{};
   plan.count = p.count;
   plan.c_count = static_cast<size_t>(p.channels);
@@ -49,10 +54,11 @@ static inline FusePlan make_fuse_plan(const WeightedSumParams& p) {
   return plan;
 }
 
-static inline FuseRow make_fuse_row(const WeightedSumParams& p, const FusePlan& plan, int y) {
-  FuseRow r{};
+template <typename Element>
+static inline FuseRowOf<Element> make_fuse_row(const WeightedSumParamsOf<Element>& p, const FusePlan& plan, int y) {
+  FuseRowOf<Element> r{};
   for (int i = 0; i < plan.count; ++i) {
-    const WeightedSumInput& in = p.inputs[i];
+    const WeightedSumInputOf<Element>& in = p.inputs[i];
     const size_t in_row = static_cast<size_t>(in.w) * plan.c_count;
     switch (in.transform) {
       case FuseTransform::kIdentity:
@@ -68,6 +74,39 @@ static inline FuseRow make_fuse_row(const WeightedSumParams& p, const FusePlan& 
     }
   }
   return r;
+}
+
+// One input of one channel slice as the vector twins walk an output row.
+template <typename Element>
+struct FuseInputSlice {
+  FuseTransform transform;
+  const Element* base;     // identity / upsample: the input row at the slice
+  const Element* rows[3];  // pool: the window's three input rows (out-of-range rows repeat one in range)
+  float floor;             // pool: 0 if the window rows reach into the padding, else -inf
+  int pad_left, w;         // pool
+};
+
+// Input i's slice at channel c0 of the row.
+template <typename Element>
+static inline FuseInputSlice<Element> make_fuse_input_slice(const WeightedSumParamsOf<Element>& p, const FusePlan& plan,
+                                                            const FuseRowOf<Element>& row, int i, size_t c0) {
+  const WeightedSumInputOf<Element>& in = p.inputs[i];
+  FuseInputSlice<Element> s{};
+  s.transform = in.transform;
+  if (in.transform != FuseTransform::kMaxPool3x3s2) {
+    s.base = row.row[i] + c0;
+    return s;
+  }
+  const WindowSpan& wy = row.wy[i];
+  const size_t in_row = static_cast<size_t>(in.w) * plan.c_count;
+  for (int r = 0; r < 3; ++r) {
+    const int rr = r < wy.count ? r : wy.count - 1;  // wy.count >= 1 for valid shapes
+    s.rows[r] = row.row[i] + static_cast<size_t>(rr > 0 ? rr : 0) * in_row + c0;
+  }
+  s.floor = wy.padded || wy.count == 0 ? 0.0f : -kPosInf;
+  s.pad_left = plan.pad_left[i];
+  s.w = in.w;
+  return s;
 }
 
 static inline void make_fuse_sources(const WeightedSumParams& p, const FusePlan& plan, const FuseRow& r, int x,

@@ -28,60 +28,76 @@ static inline void store_partial_f16x8(uint16_t* p, float16x8_t v, size_t n) {
   for (size_t i = 0; i < n; ++i) p[i] = tmp[i];
 }
 
-// exp(z) for z <= 0 in half arithmetic (0 below -17.3, where it rounds to 0 anyway; NaN stays
-// NaN). n = round(z log2 e); r = z - n ln2 by Cody-Waite (ln2 = 0.6875 + 0.0056471806: n * 0.6875
-// and z - n * 0.6875 are exact in half, so r keeps z's absolute precision: scaling z by log2 e
-// in half first would lose it for |z| > 1); e^r by its degree-4 Taylor polynomial (|r| <= 0.353:
-// truncation 4.6e-5 relative, a tenth of a half ulp); 2^n as two normal-half factors, since 2^n
-// below 2^-14 is subnormal and no single exponent field holds it.
-static inline float16x8_t exp_nonpositive_f16x8(float16x8_t z) {
-  z = vmaxq_f16(z, vdupq_n_f16(static_cast<float16_t>(-17.3f)));
-  const float16x8_t n = vrndnq_f16(vmulq_f16(z, vdupq_n_f16(static_cast<float16_t>(1.442695f))));
-  float16x8_t r = vfmsq_f16(z, n, vdupq_n_f16(static_cast<float16_t>(0.6875f)));
-  r = vfmsq_f16(r, n, vdupq_n_f16(static_cast<float16_t>(0.0056471806f)));
-  const float16x8_t one = vdupq_n_f16(static_cast<float16_t>(1.0f));
-  float16x8_t p = vfmaq_f16(vdupq_n_f16(static_cast<float16_t>(1.0f / 6)), vdupq_n_f16(static_cast<float16_t>(1.0f / 24)), r);
-  p = vfmaq_f16(vdupq_n_f16(static_cast<float16_t>(0.5f)), p, r);
-  p = vfmaq_f16(one, p, r);
-  p = vfmaq_f16(one, p, r);
-  const int16x8_t ni = vcvtq_s16_f16(n);  // NaN gives 0; p carries the NaN
-  const int16x8_t n1 = vmaxq_s16(ni, vdupq_n_s16(-14));
-  const int16x8_t n2 = vsubq_s16(ni, n1);  // -11..0
-  const float16x8_t s1 = vreinterpretq_f16_s16(vshlq_n_s16(vaddq_s16(n1, vdupq_n_s16(15)), 10));
-  const float16x8_t s2 = vreinterpretq_f16_s16(vshlq_n_s16(vaddq_s16(n2, vdupq_n_s16(15)), 10));
-  return vmulq_f16(vmulq_f16(p, s1), s2);
+// exp(-|x|) * 2^14 in half arithmetic, the building block of sigmoid and swish, in as few
+// instructions as the half range allows. With a = min(|x|, 20):
+//   n = -round(a log2 e) in [-29, 0], by the magic-bias trick: b = 1565 - a log2 e rounds to an
+//     integer (halves in [1024, 2048) are the integers), and b's low six bits are n + 29;
+//   r = a + n ln2 by Cody-Waite (ln2 = 0.6875 + 0.0056458: n * 0.6875 is exact and a + n * 0.6875
+//     a short multiple of a's ulp, so r keeps a's absolute precision), |r| <= 0.36;
+//   exp(-r) = 1 - m, m = r - r^2 (c2 + c3 r) (fitted for relative error on |r| <= 0.36: 1.5e-4
+//     with the coefficients in half, a third of the half rounding unit);
+//   2^(n + 14) is a normal half for n >= -28, and shifting b's bits left by 10 builds it: n + 29
+//     lands in the exponent field. At a = 20, n = -29: the field is 0 and the result exactly 0
+//     (the true exp(-a), 2e-9, rounds to 0 in half anyway). Scaling by 2^14 instead of using a
+//     subnormal 2^n keeps one exponent for every n; the callers divide by 2^14 + E, not 1 + e.
+// NaN in gives NaN out; E <= 2^14.
+struct ExpArgF16 {
+  float16x8_t a;  // min(|x|, 20)
+  float16x8_t e;  // exp(-a) * 2^14
+};
+
+static inline ExpArgF16 exp_neg_abs_scaled_f16x8(float16x8_t x) {
+  const float16x8_t a = vminq_f16(vabsq_f16(x), vdupq_n_f16(static_cast<float16_t>(20.0f)));
+  const float16x8_t magic = vdupq_n_f16(static_cast<float16_t>(1565.0f));
+  const float16x8_t b = vfmsq_f16(magic, a, vdupq_n_f16(static_cast<float16_t>(1.442695f)));
+  const float16x8_t n = vsubq_f16(b, magic);
+  float16x8_t r = vfmaq_f16(a, n, vdupq_n_f16(static_cast<float16_t>(0.6875f)));
+  r = vfmaq_f16(r, n, vdupq_n_f16(static_cast<float16_t>(0.0056471806f)));
+  // -(c2 + c3 r) with the signs in the constants: written as r - r^2 c, the compiler negates r^2
+  const float16x8_t minus_c = vfmaq_f16(vdupq_n_f16(static_cast<float16_t>(-0.50439453125f)), r,
+                                        vdupq_n_f16(static_cast<float16_t>(0.1668701171875f)));
+  const float16x8_t m = vfmaq_f16(r, vmulq_f16(r, r), minus_c);
+  const float16x8_t scale = vreinterpretq_f16_s16(vshlq_n_s16(vreinterpretq_s16_f16(b), 10));
+  return {a, vfmsq_f16(scale, scale, m)};
 }
 
-// sigmoid(x) = (x >= 0 ? 1 : e) / (1 + e) with e = exp(-|x|) in (0, 1]: nothing overflows, and
-// sigmoid(+-inf) = 1, 0. Within 3 half ulps of the double reference (f16_kernels_test.cc).
+static inline float16x8_t f16x8_const(float v) { return vdupq_n_f16(static_cast<float16_t>(v)); }
+
+// sigmoid(x) = (x >= 0 ? 1 : e) / (1 + e) with e = exp(-|x|) in (0, 1], numerator and
+// denominator times 2^14: nothing overflows, sigmoid(+-inf) = 1, 0 (0 below -20, where the true
+// value rounds to 0 in half), NaN stays NaN (it takes the e side). Within 3 half ulps + 2^-20 of
+// the double reference (f16_kernels_test.cc).
 static inline float16x8_t sigmoid_f16x8(float16x8_t x) {
-  const float16x8_t e = exp_nonpositive_f16x8(vnegq_f16(vabsq_f16(x)));
-  const float16x8_t one = vdupq_n_f16(static_cast<float16_t>(1.0f));
-  const float16x8_t numerator = vbslq_f16(vcgezq_f16(x), one, e);  // NaN takes e, itself NaN
-  return vdivq_f16(numerator, vaddq_f16(one, e));
+  const ExpArgF16 e = exp_neg_abs_scaled_f16x8(x);
+  const float16x8_t two14 = f16x8_const(16384.0f);
+  return vdivq_f16(vbslq_f16(vcgezq_f16(x), two14, e.e), vaddq_f16(two14, e.e));
 }
 
-// x * sigmoid(x); 0 below -24, where the true value rounds to 0 in half (and -inf * 0 would be NaN).
+// x * sigmoid(x) = (x >= 0 ? x : 0) - f with f = a e / (1 + e) (a = |x|): x / (1 + e) = x - f
+// for x >= 0 (f <= x / 2, so the difference keeps f's relative precision), x e / (1 + e) = -f
+// below. f is a E / (2^14 + E) (a E <= 2^14 / e: no overflow); it is 0 below -20 (E = 0 there;
+// the true value rounds to 0 in half) and for -inf, +inf gives +inf, NaN stays NaN.
 static inline float16x8_t swish_f16x8(float16x8_t x) {
-  const float16x8_t y = vmulq_f16(x, sigmoid_f16x8(x));
-  const uint16x8_t under = vcltq_f16(x, vdupq_n_f16(static_cast<float16_t>(-24.0f)));
-  return vreinterpretq_f16_u16(vbicq_u16(vreinterpretq_u16_f16(y), under));
+  const ExpArgF16 e = exp_neg_abs_scaled_f16x8(x);
+  const float16x8_t f = vdivq_f16(vmulq_f16(e.a, e.e), vaddq_f16(f16x8_const(16384.0f), e.e));
+  const float16x8_t positive = vreinterpretq_f16_u16(vandq_u16(vcgezq_f16(x), vreinterpretq_u16_f16(x)));
+  return vsubq_f16(positive, f);
 }
 
 static inline float16x8_t activate_f16x8(float16x8_t x, bool swish) { return swish ? swish_f16x8(x) : x; }
 
-// y[i] = f(x[i]) for i < n, two vectors per iteration; in place allowed.
+// y[i] = f(x[i]) for i < n, four vectors per iteration; in place allowed.
 template <float16x8_t (*F)(float16x8_t)>
 static inline void map_f16_neon(const uint16_t* x, uint16_t* y, size_t n) {
-  size_t i = 0;
-  for (; i + 16 <= n; i += 16) {
-    const float16x8_t a = load_f16x8(x + i);
-    const float16x8_t b = load_f16x8(x + i + 8);
-    store_f16x8(y + i, F(a));
-    store_f16x8(y + i + 8, F(b));
+  for (; n >= 32; n -= 32, x += 32, y += 32) {
+    const float16x8_t a = load_f16x8(x), b = load_f16x8(x + 8), c = load_f16x8(x + 16), d = load_f16x8(x + 24);
+    store_f16x8(y, F(a));
+    store_f16x8(y + 8, F(b));
+    store_f16x8(y + 16, F(c));
+    store_f16x8(y + 24, F(d));
   }
-  for (; i + 8 <= n; i += 8) store_f16x8(y + i, F(load_f16x8(x + i)));
-  if (i < n) store_partial_f16x8(y + i, F(load_partial_f16x8(x + i, n - i)), n - i);
+  for (; n >= 8; n -= 8, x += 8, y += 8) store_f16x8(y, F(load_f16x8(x)));
+  if (n > 0) store_partial_f16x8(y, F(load_partial_f16x8(x, n)), n);
 }
 
 }  // namespace egp::kernels::internal

@@ -20,7 +20,8 @@ void swish_neon(const float* x, float* y, size_t begin, size_t end);    // aarch
 
 // fp16 storage: y = swish(x) rounded to half. The _ref computes in double from the widened
 // halves; _neon_f16 (aarch64 builds, ARMv8.2 FP16 CPUs only) computes in half: within 3 half
-// ulps + 2^-20 (results under 1e-4 come from a subnormal exp), and 0 below -24.
+// ulps + 2^-20 of the ref for every half (tests/kernels/f16_kernels_test.cc), 0 below -20 (the
+// true value rounds to 0 there), NaN -> NaN, +inf -> +inf, -inf -> 0.
 using SwishF16Fn = void (*)(const uint16_t* x, uint16_t* y, size_t begin, size_t end);
 void swish_f16_ref(const uint16_t* x, uint16_t* y, size_t begin, size_t end);
 void swish_f16_neon(const uint16_t* x, uint16_t* y, size_t begin, size_t end);

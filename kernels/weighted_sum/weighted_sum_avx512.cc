@@ -74,14 +74,7 @@ inline V4 fma(__m512 w, V4 v, V4 acc) {
 }
 
 // One input, set up for one output row and one channel slice.
-struct InputSlice {
-  FuseTransform transform;
-  const float* base;     // identity / upsample: the input row at the slice
-  const float* rows[3];  // pool: the window's three input rows at the slice (out-of-range rows
-                         // repeat an in-range one: max is idempotent)
-  __m512 floor;          // pool: 0 if the window rows reach into the padding, else -inf
-  int pad_left, w;       // pool
-};
+using InputSlice = internal::FuseInputSlice<float>;
 
 template <class V, class M>
 struct ColumnMax {
@@ -116,31 +109,14 @@ inline V input_value(const InputSlice& in, int x, size_t c_count, __mmask16 lane
   const ColumnMax<V, M> m1 = column_max<V, M>(in, j1 < in.w ? j1 : in.w - 1, c_count, lanes);
   const ColumnMax<V, M> m2 = column_max<V, M>(in, j2 < in.w ? j2 : in.w - 1, c_count, lanes);
   V v = vmax(vmax(carry.value, m1.value), m2.value);
-  v = vmax(v, col_padded ? _mm512_setzero_ps() : in.floor);
+  v = vmax(v, _mm512_set1_ps(col_padded ? 0.0f : in.floor));
   const M nan = mor(mor(carry.nan, m1.nan), m2.nan);
   carry = m2;
   return set_nan(v, nan);
 }
 
-InputSlice make_slice(const WeightedSumParams& p, const internal::FusePlan& plan, const internal::FuseRow& row,
-                      int i, size_t c0) {
-  const WeightedSumInput& in = p.inputs[i];
-  InputSlice s{};
-  s.transform = in.transform;
-  if (in.transform != FuseTransform::kMaxPool3x3s2) {
-    s.base = row.row[i] + c0;
-    return s;
-  }
-  const internal::WindowSpan& wy = row.wy[i];
-  const size_t in_row = static_cast<size_t>(in.w) * plan.c_count;
-  for (int r = 0; r < 3; ++r) {
-    const int rr = r < wy.count ? r : wy.count - 1;  // wy.count >= 1 for valid shapes
-    s.rows[r] = row.row[i] + static_cast<size_t>(rr > 0 ? rr : 0) * in_row + c0;
-  }
-  s.floor = wy.padded || wy.count == 0 ? _mm512_setzero_ps() : _mm512_set1_ps(-internal::kPosInf);
-  s.pad_left = plan.pad_left[i];
-  s.w = in.w;
-  return s;
+InputSlice make_slice(const WeightedSumParams& p, const internal::FusePlan& plan, const internal::FuseRow& row, int i, size_t c0) {
+  return internal::make_fuse_input_slice(p, plan, row, i, c0);
 }
 
 // Output row `dst`, channels [c0, c0 + width of V) (of `lanes` for V1), before the activation.

@@ -62,13 +62,7 @@ inline V4 fma(float32x4_t w, V4 v, V4 acc) {
   return {vfmaq_f32(acc.a, w, v.a), vfmaq_f32(acc.b, w, v.b), vfmaq_f32(acc.c, w, v.c), vfmaq_f32(acc.d, w, v.d)};
 }
 
-struct InputSlice {
-  FuseTransform transform;
-  const float* base;     // identity / upsample: the input row at the slice
-  const float* rows[3];  // pool: the window's three input rows (out-of-range rows repeat one in range)
-  float32x4_t floor;     // pool: 0 if the window rows reach into the padding, else -inf
-  int pad_left, w;       // pool
-};
+using InputSlice = internal::FuseInputSlice<float>;
 
 template <class V>
 inline V column_max(const InputSlice& in, int j, size_t c_count) {
@@ -93,28 +87,11 @@ inline V input_value(const InputSlice& in, int x, size_t c_count, V& carry) {
   const V m2 = column_max<V>(in, j2 < in.w ? j2 : in.w - 1, c_count);
   const V v = vmax(vmax(carry, m1), m2);
   carry = m2;
-  return vmax(v, col_padded ? vdupq_n_f32(0.0f) : in.floor);
+  return vmax(v, vdupq_n_f32(col_padded ? 0.0f : in.floor));
 }
 
-InputSlice make_slice(const WeightedSumParams& p, const internal::FusePlan& plan, const internal::FuseRow& row,
-                      int i, size_t c0) {
-  const WeightedSumInput& in = p.inputs[i];
-  InputSlice s{};
-  s.transform = in.transform;
-  if (in.transform != FuseTransform::kMaxPool3x3s2) {
-    s.base = row.row[i] + c0;
-    return s;
-  }
-  const internal::WindowSpan& wy = row.wy[i];
-  const size_t in_row = static_cast<size_t>(in.w) * plan.c_count;
-  for (int r = 0; r < 3; ++r) {
-    const int rr = r < wy.count ? r : wy.count - 1;
-    s.rows[r] = row.row[i] + static_cast<size_t>(rr > 0 ? rr : 0) * in_row + c0;
-  }
-  s.floor = vdupq_n_f32(wy.padded || wy.count == 0 ? 0.0f : -internal::kPosInf);
-  s.pad_left = plan.pad_left[i];
-  s.w = in.w;
-  return s;
+InputSlice make_slice(const WeightedSumParams& p, const internal::FusePlan& plan, const internal::FuseRow& row, int i, size_t c0) {
+  return internal::make_fuse_input_slice(p, plan, row, i, c0);
 }
 
 template <class V>

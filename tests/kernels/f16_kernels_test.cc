@@ -4,8 +4,8 @@
 // ranges. Tolerances are in half ulps of the reference value (2^-10 relative at 1 ulp; an ulp
 // is at least one subnormal, 2^-24):
 //   swish, sigmoid, add + swish: 3 ulps + 2^-20 (the NEON twin's exp, divide and multiply run in
-//   half; exp(-|x|) below 2^-14 is a subnormal half, so results under 1e-4 keep only ~2^-20
-//   absolute precision (x times it, for swish): far below the network's activations);
+//   half, and it returns 0 where the true value is below ~4e-8, from x = -20 on: results that
+//   small only need absolute precision, far below the network's activations);
 //   add, channel scale, max-pool, upsample: exact; global average pool: 1 ulp (fp32 sum);
 //   weighted sum: 3 ulps + 3 * 2^-11 * sum_i |w_i * T_i(in_i)| (the NEON twin accumulates in half FMA).
 #include <cmath>
@@ -147,6 +147,25 @@ TEST_CASE("f16: swish and sigmoid of infinities, NaN, zeros and the extremes of 
     expect_halves(got, widen(want_swish), 3, "swish special values", activation_floor(x.size()));
     t->sigmoid(x.data(), got.data(), 0, x.size());
     expect_halves(got, widen(want_sigmoid), 3, "sigmoid special values", activation_floor(x.size()));
+  }
+}
+
+// All 65536 halves (every exponent, both clamps of the exp, subnormals, infinities, NaNs) under
+// the same bound as the random ranges above.
+TEST_CASE("f16: swish and sigmoid of every half") {
+  std::vector<uint16_t> x(65536);
+  for (size_t i = 0; i < x.size(); ++i) x[i] = static_cast<uint16_t>(i);
+  const HalfKernelTable& ref = kernels::half_reference_kernel_table();
+  std::vector<uint16_t> want_swish(x.size()), want_sigmoid(x.size());
+  ref.swish(x.data(), want_swish.data(), 0, x.size());
+  ref.sigmoid(x.data(), want_sigmoid.data(), 0, x.size());
+  for (const HalfKernelTable* t : optimized_half_tables()) {
+    INFO(t->name);
+    std::vector<uint16_t> got(x.size());
+    t->swish(x.data(), got.data(), 0, x.size());
+    CHECK(expect_halves(got, widen(want_swish), 3, "swish of every half", activation_floor(x.size())) == 0);
+    t->sigmoid(x.data(), got.data(), 0, x.size());
+    CHECK(expect_halves(got, widen(want_sigmoid), 3, "sigmoid of every half", activation_floor(x.size())) == 0);
   }
 }
 
