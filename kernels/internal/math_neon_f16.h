@@ -28,6 +28,8 @@ static inline void store_partial_f16x8(uint16_t* p, float16x8_t v, size_t n) {
   for (size_t i = 0; i < n; ++i) p[i] = tmp[i];
 }
 
+static inline float16x8_t f16x8_const(float v) { return vdupq_n_f16(static_cast<float16_t>(v)); }
+
 // exp(-|x|) * 2^14 in half arithmetic, the building block of sigmoid and swish, in as few
 // instructions as the half range allows. With a = min(|x|, 20):
 //   n = -round(a log2 e) in [-29, 0], by the magic-bias trick: b = 1565 - a log2 e rounds to an
@@ -37,31 +39,28 @@ static inline void store_partial_f16x8(uint16_t* p, float16x8_t v, size_t n) {
 //   exp(-r) = 1 - m, m = r - r^2 (c2 + c3 r) (fitted for relative error on |r| <= 0.36: 1.5e-4
 //     with the coefficients in half, a third of the half rounding unit);
 //   2^(n + 14) is a normal half for n >= -28, and shifting b's bits left by 10 builds it: n + 29
-//     lands in the exponent field. At a = 20, n = -29: the field is 0 and the result exactly 0
-//     (the true exp(-a), 2e-9, rounds to 0 in half anyway). Scaling by 2^14 instead of using a
+//     lands in the exponent field. At a = 20, n = -29: the field is 0 and E exactly 0 (the
+//     true exp(-20) = 2e-9 rounds to 0 in half anyway). Scaling by 2^14 instead of using a
 //     subnormal 2^n keeps one exponent for every n; the callers divide by 2^14 + E, not 1 + e.
-// NaN in gives NaN out; E <= 2^14.
+// NaN in gives NaN E; E <= 2^14.
 struct ExpArgF16 {
   float16x8_t a;  // min(|x|, 20)
   float16x8_t e;  // exp(-a) * 2^14
 };
 
 static inline ExpArgF16 exp_neg_abs_scaled_f16x8(float16x8_t x) {
-  const float16x8_t a = vminq_f16(vabsq_f16(x), vdupq_n_f16(static_cast<float16_t>(20.0f)));
-  const float16x8_t magic = vdupq_n_f16(static_cast<float16_t>(1565.0f));
-  const float16x8_t b = vfmsq_f16(magic, a, vdupq_n_f16(static_cast<float16_t>(1.442695f)));
+  const float16x8_t a = vminq_f16(vabsq_f16(x), f16x8_const(20.0f));
+  const float16x8_t magic = f16x8_const(1565.0f);
+  const float16x8_t b = vfmsq_f16(magic, a, f16x8_const(1.442695f));
   const float16x8_t n = vsubq_f16(b, magic);
-  float16x8_t r = vfmaq_f16(a, n, vdupq_n_f16(static_cast<float16_t>(0.6875f)));
-  r = vfmaq_f16(r, n, vdupq_n_f16(static_cast<float16_t>(0.0056471806f)));
+  float16x8_t r = vfmaq_f16(a, n, f16x8_const(0.6875f));
+  r = vfmaq_f16(r, n, f16x8_const(0.0056471806f));
   // -(c2 + c3 r) with the signs in the constants: written as r - r^2 c, the compiler negates r^2
-  const float16x8_t minus_c = vfmaq_f16(vdupq_n_f16(static_cast<float16_t>(-0.50439453125f)), r,
-                                        vdupq_n_f16(static_cast<float16_t>(0.1668701171875f)));
+  const float16x8_t minus_c = vfmaq_f16(f16x8_const(-0.50439453125f), r, f16x8_const(0.1668701171875f));
   const float16x8_t m = vfmaq_f16(r, vmulq_f16(r, r), minus_c);
   const float16x8_t scale = vreinterpretq_f16_s16(vshlq_n_s16(vreinterpretq_s16_f16(b), 10));
   return {a, vfmsq_f16(scale, scale, m)};
 }
-
-static inline float16x8_t f16x8_const(float v) { return vdupq_n_f16(static_cast<float16_t>(v)); }
 
 // sigmoid(x) = (x >= 0 ? 1 : e) / (1 + e) with e = exp(-|x|) in (0, 1], numerator and
 // denominator times 2^14: nothing overflows, sigmoid(+-inf) = 1, 0 (0 below -20, where the true
@@ -75,8 +74,9 @@ static inline float16x8_t sigmoid_f16x8(float16x8_t x) {
 
 // x * sigmoid(x) = (x >= 0 ? x : 0) - f with f = a e / (1 + e) (a = |x|): x / (1 + e) = x - f
 // for x >= 0 (f <= x / 2, so the difference keeps f's relative precision), x e / (1 + e) = -f
-// below. f is a E / (2^14 + E) (a E <= 2^14 / e: no overflow); it is 0 below -20 (E = 0 there;
-// the true value rounds to 0 in half) and for -inf, +inf gives +inf, NaN stays NaN.
+// below. f is a E / (2^14 + E) (a E <= 2^14 max(a exp(-a)) = 6028: no overflow); it is 0 below
+// -20 (E = 0 there; the true value rounds to 0 in half) and for -inf, +inf gives +inf, NaN stays
+// NaN. Results below 2^-14 are rounded once, by the divide.
 static inline float16x8_t swish_f16x8(float16x8_t x) {
   const ExpArgF16 e = exp_neg_abs_scaled_f16x8(x);
   const float16x8_t f = vdivq_f16(vmulq_f16(e.a, e.e), vaddq_f16(f16x8_const(16384.0f), e.e));
