@@ -1,9 +1,11 @@
-// Dense and depthwise convolutions both run as one XNNPACK NHWC convolution operator, created
-// and set up once at prepare (weights are packed then), followed by our activation pass for the
-// activations XNNPACK cannot fuse (sigmoid, swish).
+// Dense and depthwise convolutions run as XNNPACK NHWC convolution operators (one, or one per
+// depthwise multiple), created and set up once at prepare (weights are packed then), followed by
+// our activation pass for the activations XNNPACK cannot fuse (sigmoid, swish).
 #pragma once
 
 #include <xnnpack.h>
+
+#include <vector>
 
 #include "runtime/ops/activation_pass.h"
 #include "runtime/ops/prepared_op.h"
@@ -15,6 +17,7 @@ struct ConvolutionSpec {
   int pad_top, pad_left, pad_bottom, pad_right;
   int groups;
   bool depthwise;
+  int multiplier;  // depthwise outputs per input channel (1 for dense)
   int weights, bias;  // buffer indices (bias -1 = none)
   fb::Activation activation;
 };
@@ -51,5 +54,10 @@ class XnnOperator {
 };
 
 Status xnn_check(xnn_status status, const OpContext& ctx, const char* call);
+
+// XNNPACK's f32 operators read fp32 weights: a FLOAT32 buffer is returned as mapped; a FLOAT16
+// one is widened into `scratch`, which only has to live until the operator has packed it.
+// nullptr for buffer -1 (no bias).
+const float* float_weights(const Model& model, int buffer, std::vector<float>* scratch);
 
 }  // namespace egp
