@@ -55,10 +55,8 @@ def predict_torch(args, frames):
     for frame in frames:
         image = read_rgb(args.data / frame["file"])
         scale = args.size / image.shape[1]
-        # The runtime's resize: bilinear, half-pixel centres, in float (at 2x, the 2x2 mean).
-        small = cv2.resize(image.astype(np.float32), (args.size, args.size), interpolation=cv2.INTER_LINEAR)
         with torch.no_grad():
-            _, *heads = model(torch.from_numpy(targets.normalise(small))[None])
+            _, *heads = model(torch.from_numpy(targets.network_input(image, args.size))[None])
         out.append(decode.decode_best([h[0].numpy() for h in heads], anchor_set, frame["camera"], scale))
     return out
 

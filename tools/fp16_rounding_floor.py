@@ -46,9 +46,7 @@ def inputs(args):
         image = cv2.imread(str(path))
         if image is None:
             sys.exit(f"fp16_rounding_floor: cannot read {path}")
-        rgb = cv2.cvtColor(image, cv2.COLOR_BGR2RGB).astype(np.float32)
-        small = cv2.resize(rgb, (args.size, args.size), interpolation=cv2.INTER_LINEAR)
-        out.append(torch.from_numpy(targets.normalise(small))[None])
+        out.append(torch.from_numpy(targets.network_input(cv2.cvtColor(image, cv2.COLOR_BGR2RGB), args.size))[None])
     return out
 
 

@@ -37,9 +37,7 @@ def main(argv=None):
             image = cv2.imread(str(Path(tmp) / f"{i:04d}.png"))
             if image is None:
                 sys.exit(f"model_inputs: make_dataset.py wrote no frame {i:04d}.png")
-            rgb = cv2.cvtColor(image, cv2.COLOR_BGR2RGB).astype(np.float32)
-            small = cv2.resize(rgb, (args.size, args.size), interpolation=cv2.INTER_LINEAR)
-            nhwc = targets.normalise(small).transpose(1, 2, 0)[None]
+            nhwc = targets.network_input(cv2.cvtColor(image, cv2.COLOR_BGR2RGB), args.size).transpose(1, 2, 0)[None]
             np.save(out / f"{i:04d}.input.npy", np.ascontiguousarray(nhwc, dtype=np.float32))
     print(f"model_inputs: {args.count} inputs of {args.size}x{args.size} in {out}")
 

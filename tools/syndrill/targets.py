@@ -61,3 +61,11 @@ def normalise(image_rgb):
     """(H, W, 3) RGB in 0..255 (uint8 or float) -> (3, H, W) float32 network input."""
     x = (image_rgb.astype(np.float32) / 255.0 - MEAN) / STD
     return np.ascontiguousarray(x.transpose(2, 0, 1))
+
+
+def network_input(image_rgb, size):
+    """A whole (H, W, 3) RGB frame -> (3, size, size) float32 network input, resized as the
+    runtime's pre-processing does: bilinear, half-pixel centres, in float (at 2x, the 2x2 mean)."""
+    import cv2
+    small = cv2.resize(image_rgb.astype(np.float32), (size, size), interpolation=cv2.INTER_LINEAR)
+    return normalise(small)
