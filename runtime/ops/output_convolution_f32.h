@@ -1,8 +1,8 @@
 // The convolutions that write the network's outputs, in an fp16 session, accumulate in fp32.
 // XNNPACK's f16 GEMMs accumulate in half, so every output of a K-term dot product carries ~sqrt(K)
 // half-ulps of error; in the last convolution (the heads' 64-channel pointwise convs, nothing
-// after them to average it out) that alone was 3-6e-3 of max|fp32| on the trained network, where
-// fp16 storage costs ~1e-3 (tools/fp16_rounding_floor.py). Those convolutions widen their input,
+// after them to average it out) that alone was 3-6e-3 of max|fp32| on the 3056-step model, where
+// fp16 storage costs 0.5-1.7e-3 on the heads (tools/fp16_rounding_floor.py). Those widen their input,
 // run XNNPACK's f32 operator and narrow the result; the tensors between ops stay halves.
 #pragma once
 

@@ -9,7 +9,7 @@
 // these 4 frames since their last convolutions accumulate in fp32 (runtime/ops/
 // output_convolution_f32.h; the previous shipped model was 3e-3..5.9e-3 off without that). The
 // BiFPN features feat1..feat5 carry the half rounding of every op before them: up to 2.2e-2
-// (feat5, a single 64-channel pixel at 128); fp16 storage between ops alone costs feat5 6.3e-3 in
+// (feat5, a single 64-channel pixel at 128); fp16 storage between ops alone costs feat5 8.5e-3 in
 // PyTorch, so they get 3e-2.
 #include <doctest/doctest.h>
 
