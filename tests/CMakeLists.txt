@@ -101,6 +101,11 @@ function(egp_add_cli_test)
                    -P ${PROJECT_SOURCE_DIR}/tests/support/expect_exit.cmake --
                    ${CMAKE_CROSSCOMPILING_EMULATOR} $<TARGET_FILE:egopose> ${arg_COMMAND})
   if(arg_FIXTURES)
+    # PARSE_ARGV keeps a quoted "a;b" as one name, a fixture nobody sets up: the test would then
+    # run before (or without) the files it reads. Fixtures are separate arguments.
+    if(arg_FIXTURES MATCHES "\\\\;")
+      message(FATAL_ERROR "egp_add_cli_test(${arg_NAME}): pass FIXTURES as separate arguments, not \"${arg_FIXTURES}\"")
+    endif()
     set_tests_properties(${arg_NAME} PROPERTIES FIXTURES_REQUIRED "${arg_FIXTURES}")
   endif()
   if(arg_ENVIRONMENT)

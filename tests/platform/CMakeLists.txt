@@ -111,7 +111,7 @@ if(TARGET egp_overlay)
     COMMAND ${EGP_EST} --width 896 --overlay ${CMAKE_CURRENT_BINARY_DIR}/estimate_overlay.png
     MATCH "overlay +wrote .*estimate_overlay.png")
   set_tests_properties(cli_estimate_overlay PROPERTIES FIXTURES_SETUP estimate_overlay)
-  egp_add_cli_test(NAME cli_estimate_png_frame EXIT 0 SECONDS 60 FIXTURES "platform_inputs;estimate_overlay"
+  egp_add_cli_test(NAME cli_estimate_png_frame EXIT 0 SECONDS 60 FIXTURES platform_inputs estimate_overlay
     COMMAND estimate ${I}/pose_test_graph.egp --frame ${CMAKE_CURRENT_BINARY_DIR}/estimate_overlay.png --json
     MATCH "\"crop\": \\[[0-9]+, [0-9]+, 367\\]")
   egp_add_cli_test(NAME cli_estimate_raw_needs_format EXIT 2 FIXTURES platform_inputs
