@@ -101,7 +101,10 @@ Status Session::create(const Model& model, const SessionOptions& options, std::u
   s->model_ = &model;
   s->precision_ = precision;
   s->threads_ = effective_threads(options.threads);
-  s->thread_choice_ = ThreadChoice(s->threads_, options.adapt_threads);
+  const ThreadChoice::Mode mode = options.alternate_threads ? ThreadChoice::Mode::kAlternate
+                                  : options.adapt_threads     ? ThreadChoice::Mode::kAdaptive
+                                                              : ThreadChoice::Mode::kFixed;
+  s->thread_choice_ = ThreadChoice(s->threads_, mode);
   s->profile_ = options.profile;
   for (int c = 0; c < s->thread_choice_.candidate_count(); ++c) {
     const int n = s->thread_choice_.threads_of(c);
@@ -177,6 +180,7 @@ Status Session::run() {
   if (!all_finite(input_.data, input_.elements)) return non_finite_input(input_);
   ++runs_;
   const int candidate = thread_choice_.next();
+  last_run_threads_ = thread_choice_.threads_of(candidate);
   pthreadpool_t pool = pools_[static_cast<size_t>(candidate)];
   const auto frame_start = std::chrono::steady_clock::now();
   const uint64_t regions_before = parallel_regions_started();

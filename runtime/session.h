@@ -35,6 +35,9 @@ struct SessionOptions {
   // fastest lately (thread_choice.h), so a core taken by someone else does not stall every op.
   // false pins every frame to `threads` (to measure a fixed count).
   bool adapt_threads = true;
+  // For measurement only: frames alternate between `threads` and 1 (overrides adapt_threads), so
+  // a benchmark times both counts through the same changes of the machine's load.
+  bool alternate_threads = false;
   std::vector<std::string> outputs;  // graph outputs to compute; empty = all
   bool profile = false;              // record the time of every op
   Precision precision = Precision::kAuto;  // see runtime/precision.h
@@ -89,6 +92,8 @@ class Session {
   Precision precision() const { return precision_; }
   // The thread counts frames may run on, and how many frames ran on each.
   const ThreadChoice& thread_choice() const { return thread_choice_; }
+  // The thread count the last run() used (0 before the first).
+  int last_run_threads() const { return last_run_threads_; }
   // Per op type, summed over runs since create; empty unless SessionOptions::profile.
   std::vector<OpTiming> profile() const;
   // Parallel regions (pool calls, each ending at a barrier) per frame, averaged over the runs
@@ -118,6 +123,7 @@ class Session {
   bool profile_ = false;
   std::vector<double> op_ms_;  // per prepared op, preallocated
   uint64_t runs_ = 0;
+  int last_run_threads_ = 0;
   uint64_t parallel_regions_ = 0;
 };
 

@@ -5,16 +5,17 @@
 
 namespace egp {
 
-ThreadChoice::ThreadChoice(int max_threads, bool adapt) {
+ThreadChoice::ThreadChoice(int max_threads, Mode mode) : mode_(mode) {
   // Most threads first: the default before anything is measured, and the first one explored.
   threads_[0] = std::max(1, max_threads);
   count_ = 1;
-  if (!adapt) return;
-  if (max_threads >= 3) threads_[static_cast<size_t>(count_++)] = max_threads - 1;
+  if (mode == Mode::kFixed) return;
+  if (max_threads >= 3 && mode == Mode::kAdaptive) threads_[static_cast<size_t>(count_++)] = max_threads - 1;
   if (max_threads >= 2) threads_[static_cast<size_t>(count_++)] = 1;
 }
 
 int ThreadChoice::next() {
+  if (mode_ == Mode::kAlternate) return static_cast<int>(decisions_++ % static_cast<uint64_t>(count_));
   ++decisions_;
   for (int c = 0; c < count_; ++c)
     if (sample_count_[static_cast<size_t>(c)] < 2) return c;

@@ -8,6 +8,8 @@
 // lowest median (by a kSwitchRatio margin over the current one), and every kProbeInterval-th
 // frame re-measures one of the others (round robin); a probe faster than the current median is
 // repeated until the medians agree. A probe costs at most one slow frame in kProbeInterval.
+// For measurement, kAlternate runs frames on max_threads and 1 in turn, so both counts are timed
+// side by side through the same changes of the machine's load (bench --alternate).
 // Pure bookkeeping: no clock, no allocation after construction, so it is tested with made-up
 // times.
 #pragma once
@@ -20,6 +22,7 @@ namespace egp {
 
 class ThreadChoice {
  public:
+  enum class Mode { kFixed, kAdaptive, kAlternate };
   static constexpr int kMaxCandidates = 3;
   static constexpr int kSamples = 5;
   static constexpr int kProbeInterval = 16;
@@ -30,13 +33,15 @@ class ThreadChoice {
   // Candidates for a session of up to `max_threads`: 1 and max_threads, and max_threads - 1 when
   // that is a third count (one core taken by someone else is the common case: the render thread).
   // max_threads == 1, or adapt == false, gives the single candidate max_threads.
-  ThreadChoice(int max_threads, bool adapt);
+  ThreadChoice(int max_threads, bool adapt) : ThreadChoice(max_threads, adapt ? Mode::kAdaptive : Mode::kFixed) {}
+  // kAlternate: the candidates max_threads and 1 (just max_threads when that is 1), in turn.
+  ThreadChoice(int max_threads, Mode mode);
 
   int candidate_count() const { return count_; }
   int threads_of(int candidate) const { return threads_[static_cast<size_t>(candidate)]; }
 
   // The candidate to run the next frame on: first each one twice (from the most threads down),
-  // then the fastest, and every kProbeInterval-th frame another one.
+  // then the fastest, and every kProbeInterval-th frame another one (kAlternate: the next one).
   int next();
   // The frame time of a frame run on `candidate`.
   void record(int candidate, double ms);
@@ -50,6 +55,7 @@ class ThreadChoice {
   double median_of(int candidate) const;
   void update_choice();
 
+  Mode mode_ = Mode::kFixed;
   int count_ = 1;
   std::array<int, kMaxCandidates> threads_{};
   std::array<std::array<double, kSamples>, kMaxCandidates> samples_{};

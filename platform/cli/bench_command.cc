@@ -1,5 +1,5 @@
-// egopose bench MODEL.egp [--threads N] [--fixed-threads] [--busy-threads K] [--runs R] [--precision P] [--json]
-//               [--profile]
+// egopose bench MODEL.egp [--threads N] [--fixed-threads | --alternate] [--busy-threads K] [--runs R]
+//               [--precision P] [--json] [--profile]
 // Load, prepare, first-run, median and min latency, peak RSS, the frames per thread count and
 // (with --profile) time per op type.
 #include <algorithm>
@@ -27,12 +27,49 @@ double ms_since(Clock::time_point t) { return std::chrono::duration<double, std:
 // The kernels the session runs: the detected ISA unless EGP_FORCE_ISA picked another.
 const char* isa_in_use() { return kernels::isa_name(kernels::best_kernel_table().isa); }
 
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+
+// --alternate: the timed frames ran on N threads and 1 in turn.
+struct AlternateResult {
+  double many_median = 0, many_min = 0, one_median = 0, one_min = 0;
+  double ratio_of_medians = 0;  // N-thread median / 1-thread median
+  double median_pair_ratio = 0;  // the median of N / 1 over adjacent frames: robust to drift
+  int pairs = 0;
+};
+
 struct BenchResult {
   double load_ms = 0, prepare_ms = 0, first_ms = 0, median_ms = 0, min_ms = 0;
   size_t peak_rss = 0, arena = 0, packed = 0;
   int runs = 0, threads = 1, busy_threads = 0;
   Precision precision = Precision::kAuto;
+  bool alternate = false;
+  AlternateResult alt;
 };
+
+// Splits the frame times by the thread count each ran on and pairs adjacent frames.
+AlternateResult alternate_result(const std::vector<double>& times, const std::vector<int>& threads) {
+  AlternateResult a;
+  std::vector<double> many, one, ratios;
+  for (size_t i = 0; i < times.size(); ++i) (threads[i] == 1 ? one : many).push_back(times[i]);
+  for (size_t i = 0; i + 1 < times.size(); i += 2) {
+    const bool first_is_one = threads[i] == 1;
+    if (first_is_one == (threads[i + 1] == 1)) continue;
+    ratios.push_back(first_is_one ? times[i + 1] / times[i] : times[i] / times[i + 1]);
+  }
+  if (many.empty() || one.empty()) return a;
+  a.many_median = median(many);
+  a.many_min = *std::min_element(many.begin(), many.end());
+  a.one_median = median(one);
+  a.one_min = *std::min_element(one.begin(), one.end());
+  a.ratio_of_medians = a.many_median / a.one_median;
+  a.median_pair_ratio = median(ratios);
+  a.pairs = static_cast<int>(ratios.size());
+  return a;
+}
 
 // Threads that keep a core busy while the timed runs go on, as an app's render thread would.
 class BusyThreads {
@@ -66,11 +103,17 @@ std::string frames_per_count(const Session& s) {
 
 void print_text(const std::string& path, const BenchResult& r, const Session& s, bool profile) {
   std::printf("model %s: %zu ops, isa %s, %d thread(s)%s, %d busy thread(s), %s\n", path.c_str(), s.enabled_op_count(),
-              isa_in_use(), r.threads, s.thread_choice().candidate_count() > 1 ? " adaptive" : "", r.busy_threads,
+              isa_in_use(), r.threads, r.alternate ? " alternating" : s.thread_choice().candidate_count() > 1 ? " adaptive" : "", r.busy_threads,
               precision_name(s.precision()));
   std::printf("frames on %s\n", frames_per_count(s).c_str());
   std::printf("load %.2f ms  prepare %.2f ms  first run %.2f ms\n", r.load_ms, r.prepare_ms, r.first_ms);
   std::printf("median %.3f ms  min %.3f ms  over %d runs\n", r.median_ms, r.min_ms, r.runs);
+  if (r.alternate) {
+    std::printf("alternated: %d threads median %.3f ms (min %.3f), 1 thread median %.3f ms (min %.3f)\n", r.threads,
+                r.alt.many_median, r.alt.many_min, r.alt.one_median, r.alt.one_min);
+    std::printf("ratio %dT/1T: %.3f of the medians, %.3f median over %d adjacent pairs\n", r.threads, r.alt.ratio_of_medians,
+                r.alt.median_pair_ratio, r.alt.pairs);
+  }
   std::printf("arena %.2f MB  packed weights %.2f MB  peak RSS %.2f MB\n", r.arena / 1e6, r.packed / 1e6, r.peak_rss / 1e6);
   if (!profile) return;
   std::vector<OpTiming> p = s.profile();
@@ -95,6 +138,11 @@ void print_json(const BenchResult& r, const Session& s, bool profile) {
               "\"packed_weight_bytes\": %zu, \"ops\": %zu, \"isa\": \"%s\", \"precision\": \"%s\"",
               r.runs, r.load_ms, r.prepare_ms, r.first_ms, r.median_ms, r.min_ms, r.peak_rss, r.arena,
               r.packed, s.enabled_op_count(), isa_in_use(), precision_name(s.precision()));
+  if (r.alternate)
+    std::printf(", \"alternate\": {\"many_median_ms\": %.4f, \"many_min_ms\": %.4f, \"one_median_ms\": %.4f, "
+                "\"one_min_ms\": %.4f, \"ratio_of_medians\": %.4f, \"median_pair_ratio\": %.4f, \"pairs\": %d}",
+                r.alt.many_median, r.alt.many_min, r.alt.one_median, r.alt.one_min, r.alt.ratio_of_medians,
+                r.alt.median_pair_ratio, r.alt.pairs);
   std::vector<OpTiming> p = s.profile();
   if (profile && !p.empty()) {
     std::printf(", \"parallel_regions_per_frame\": %.2f", s.parallel_regions_per_frame());
@@ -108,14 +156,16 @@ void print_json(const BenchResult& r, const Session& s, bool profile) {
 }  // namespace
 
 const CommandSpec kBenchSpec = {
-    "bench", "egopose bench MODEL.egp [--threads N] [--fixed-threads] [--busy-threads K] [--runs R] [--precision P]\n"
-    "                     [--json] [--profile]",
+    "bench", "egopose bench MODEL.egp [--threads N] [--fixed-threads | --alternate] [--busy-threads K] [--runs R]\n"
+    "                     [--precision P] [--json] [--profile]",
     "Loads and prepares the model, runs it on a fixed image-like input and prints load, prepare,\n"
     "first-run, minimum and median latency, the arena and peak RSS, and the kernel ISA in use\n"
     "(EGP_FORCE_ISA=scalar|avx2|avx512|neon overrides it).\n\n"
     "  --threads N       0 (default): one per available core; more than the cores are capped.\n"
     "                    Each frame runs on whichever of 1, N-1 and N threads was fastest lately\n"
     "  --fixed-threads   every frame on N threads (to measure one count)\n"
+    "  --alternate       frames alternate between N threads and 1 (N >= 2), to compare the two\n"
+    "                    through the same load: medians of each and their ratio\n"
     "  --busy-threads K  K threads spin while the runs are timed, as an app's render thread would\n"
     "  --runs R          timed runs after the first (default 20)\n"
     "  --precision P     auto (default: fp16 where the CPU has FP16 arithmetic and the weights are\n"
@@ -124,7 +174,7 @@ const CommandSpec kBenchSpec = {
     "  --profile         time per op type and parallel regions per frame as well\n\n"
     "Exit codes: 0 ok, 1 error (the message names the file or value), 2 wrong command line.\n",
     {"threads", "runs", "busy-threads", "precision"},
-    {"json", "profile", "fixed-threads"}};
+    {"json", "profile", "fixed-threads", "alternate"}};
 
 int bench_command(int argc, char** argv) {
   Args args;
@@ -136,6 +186,8 @@ int bench_command(int argc, char** argv) {
   if (st.ok()) st = precision_option(args, &r.precision);
   if (!st.ok()) return usage_error(kBenchSpec, st.message());
   if (args.positional().size() != 1) return usage_error(kBenchSpec, "needs exactly one MODEL.egp");
+  r.alternate = args.has("alternate");
+  if (r.alternate && args.has("fixed-threads")) return usage_error(kBenchSpec, "--alternate and --fixed-threads exclude each other");
 
   const std::string path = args.positional()[0];
   std::unique_ptr<Model> model;
@@ -146,6 +198,7 @@ int bench_command(int argc, char** argv) {
   SessionOptions options;
   options.threads = r.threads;
   options.adapt_threads = !args.has("fixed-threads");
+  options.alternate_threads = r.alternate;
   options.profile = args.has("profile");
   options.precision = r.precision;
   std::unique_ptr<Session> session;
@@ -154,6 +207,8 @@ int bench_command(int argc, char** argv) {
   r.prepare_ms = ms_since(t);
   if (!st.ok()) return report_failure("bench", st.to_string().c_str());
   r.threads = session->threads();
+  if (r.alternate && r.threads < 2)
+    return report_failure("bench", ("--alternate needs at least 2 threads; the session has " + std::to_string(r.threads)).c_str());
 
   // A fixed, image-like input: values in the normalized range of a real frame.
   std::mt19937 rng(1234);
@@ -165,18 +220,22 @@ int bench_command(int argc, char** argv) {
   st = session->run();
   r.first_ms = ms_since(t);
   std::vector<double> times;
+  std::vector<int> threads_of_run;
+  times.reserve(static_cast<size_t>(r.runs));
+  threads_of_run.reserve(static_cast<size_t>(r.runs));
   {
     BusyThreads busy(r.busy_threads);
     for (int i = 0; st.ok() && i < r.runs; ++i) {
       t = Clock::now();
       st = session->run();
       times.push_back(ms_since(t));
+      threads_of_run.push_back(session->last_run_threads());
     }
   }
   if (!st.ok()) return report_failure("bench", st.to_string().c_str());
-  std::sort(times.begin(), times.end());
-  r.min_ms = times.front();
-  r.median_ms = times.size() % 2 ? times[times.size() / 2] : 0.5 * (times[times.size() / 2 - 1] + times[times.size() / 2]);
+  if (r.alternate) r.alt = alternate_result(times, threads_of_run);
+  r.min_ms = *std::min_element(times.begin(), times.end());
+  r.median_ms = median(times);
   r.peak_rss = peak_rss_bytes();
   r.arena = session->arena_bytes();
   r.packed = session->packed_weight_bytes();

@@ -176,6 +176,19 @@ egp_add_cli_test(NAME cli_bench_forced_isa EXIT 0 FIXTURES platform_inputs ENVIR
   COMMAND bench ${I}/pose_test_graph.egp --runs 2 MATCH "ops, isa scalar, [0-9]+ thread")
 egp_add_cli_test(NAME cli_bench_json_without_profile EXIT 0 FIXTURES platform_inputs ENVIRONMENT EGP_FORCE_ISA=scalar
   COMMAND bench ${I}/pose_test_graph.egp --runs 2 --json MATCH "\"isa\": \"scalar\", \"precision\": \"fp32\"}")
+# --alternate: frames on 2 threads and 1 in turn, each count's median and their ratio; it needs
+# 2 threads and excludes --fixed-threads.
+egp_add_cli_test(NAME cli_bench_alternate EXIT 0 FIXTURES platform_inputs
+  COMMAND bench ${I}/pose_test_graph.egp --threads 2 --alternate --runs 6
+  MATCH "frames on 2 threads: 3 frames, 1 thread: 3 frames.*alternated: 2 threads median [0-9.]+ ms .*ratio 2T/1T: [0-9.]+ of the medians, [0-9.]+ median over 3 adjacent pairs")
+egp_add_cli_test(NAME cli_bench_alternate_json EXIT 0 FIXTURES platform_inputs
+  COMMAND bench ${I}/pose_test_graph.egp --threads 2 --alternate --runs 4 --json
+  MATCH "\"alternate\": {\"many_median_ms\": [0-9.]+, .*\"median_pair_ratio\": [0-9.]+, \"pairs\": 2}")
+egp_add_cli_test(NAME cli_bench_alternate_one_thread EXIT 1 FIXTURES platform_inputs
+  COMMAND bench ${I}/pose_test_graph.egp --threads 1 --alternate --runs 2
+  MATCH "--alternate needs at least 2 threads. the session has 1")
+egp_add_cli_test(NAME cli_bench_alternate_fixed EXIT 2 COMMAND bench model.egp --alternate --fixed-threads
+  MATCH "--alternate and --fixed-threads exclude each other")
 # --precision: a wrong value is a usage error; fp16 arithmetic on a CPU without it (this x86-64
 # host) is a clear failure, fp32 runs (auto is fp32 for a file with fp32 weights everywhere).
 egp_add_cli_test(NAME cli_bench_precision_usage EXIT 2 COMMAND bench model.egp --precision half

@@ -4,6 +4,7 @@
 #include <doctest/doctest.h>
 
 #include <functional>
+#include <vector>
 
 #include "runtime/thread_choice.h"
 
@@ -97,6 +98,24 @@ TEST_CASE("thread choice: one outlier frame does not move it") {
   const int two = candidate_with(choice, 2);
   run_frames(choice, 50, [](int threads, int frame) { return threads == 2 ? (frame == 30 ? 500.0 : 20.0) : 35.0; });
   CHECK(choice.fastest() == two);
+}
+
+TEST_CASE("thread choice: alternate runs the most threads and one in turn, whatever they take") {
+  ThreadChoice choice(4, ThreadChoice::Mode::kAlternate);
+  REQUIRE(choice.candidate_count() == 2);
+  CHECK(choice.threads_of(0) == 4);
+  CHECK(choice.threads_of(1) == 1);
+  std::vector<int> ran;
+  // One thread far faster: an adaptive choice would settle on it, alternation must not.
+  run_frames(choice, 9, [&ran](int threads, int) {
+    ran.push_back(threads);
+    return threads == 1 ? 1.0 : 100.0;
+  });
+  CHECK(ran == std::vector<int>{4, 1, 4, 1, 4, 1, 4, 1, 4});
+  CHECK(choice.frames_on(0) == 5);
+  CHECK(choice.frames_on(1) == 4);
+  const ThreadChoice single(1, ThreadChoice::Mode::kAlternate);
+  CHECK(single.candidate_count() == 1);
 }
 
 }  // namespace
