@@ -34,4 +34,11 @@ uint64_t op_cost(const fb::Op& op, const fb::Model& g) {
   }
 }
 
+bool worth_parallel(const fb::Op& op, const fb::Model& g) {
+  uint64_t threshold = uint64_t{1} << 18;
+  if (op.params_type() == fb::OpParams::WeightedSum) threshold = uint64_t{1} << 12;
+  if (op.params_type() == fb::OpParams::DepthwiseConv2D) threshold = uint64_t{1} << 16;
+  return op_cost(op, g) >= threshold;
+}
+
 }  // namespace egp

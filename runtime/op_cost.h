@@ -11,8 +11,13 @@ namespace egp {
 
 uint64_t op_cost(const fb::Op& op, const fb::Model& graph);
 
-// Ops cheaper than this run single-threaded even in a multi-threaded session (2^17..2^20 were
-// measured on the opset-13 export at 2 threads; 2^18-2^19 were best, ~10.4 ms vs ~11.8 ms).
-inline constexpr uint64_t kParallelCostThreshold = 1u << 18;
+// Whether an op is worth a parallel region in a multi-threaded session: its op_cost against a
+// threshold per type, measured op by op at 2 threads on the opset-13 export (bench --profile, the
+// same ops run serial and parallel): our row-tiled weighted sums pay from 2^12 element touches
+// (the 32x32 BiFPN nodes went 34 -> 20 us), XNNPACK's depthwise convolutions from 2^16 taps, and
+// dense convolutions and the rest only from 2^18 (below it the 2x2..4x4 head convs got slower).
+// (The SE squeeze stays on one thread whatever this says: split by channels it made the
+// channel-scale Mul after it 0.2 ms slower per frame at 2 threads, more than it saved.)
+bool worth_parallel(const fb::Op& op, const fb::Model& graph);
 
 }  // namespace egp

@@ -140,7 +140,7 @@ Status Session::create(const Model& model, const SessionOptions& options, std::u
     EGP_RETURN_IF_ERROR(create_prepared_op(ctx, &op));
     s->ops_.push_back(std::move(op));
     s->op_type_.push_back(static_cast<int>(ctx.op->params_type()));
-    s->op_parallel_.push_back(op_cost(*ctx.op, g) >= kParallelCostThreshold);
+    s->op_parallel_.push_back(worth_parallel(*ctx.op, g));
   }
   size_t scratch_bytes = 0;
   for (const auto& op : s->ops_) scratch_bytes = std::max(scratch_bytes, op->scratch_bytes());
