@@ -38,6 +38,7 @@ bool worth_parallel(const fb::Op& op, const fb::Model& g) {
   uint64_t threshold = uint64_t{1} << 18;
   if (op.params_type() == fb::OpParams::WeightedSum) threshold = uint64_t{1} << 12;
   if (op.params_type() == fb::OpParams::DepthwiseConv2D) threshold = uint64_t{1} << 16;
+  if (op.params_type() == fb::OpParams::GlobalAveragePool) threshold = uint64_t{1} << 14;
   return op_cost(op, g) >= threshold;
 }
 

@@ -2,7 +2,7 @@ include(doctest)
 
 # Shared by every C++ test binary: doctest main, seeded RNG, .egp builder, npy reader.
 add_library(egp_test_support STATIC support/doctest_main.cc support/egp_builder.cc support/egp_reference_executor.cc
-            support/tiny_graphs.cc)
+            support/tiny_graphs.cc support/session_run.cc)
 target_link_libraries(egp_test_support PUBLIC egp_options egp_format egp_platform doctest::doctest)
 
 # Where the exported models live (tools/export_test_models.py); tests that need one fail with a

@@ -2,7 +2,11 @@
 // nearest 2x Upsample. Row-parallel over the pool.
 #include <xnnpack.h>
 
+#include <algorithm>
 #include <limits>
+#include <vector>
+
+#include "runtime/format/half_float.h"
 
 #include "runtime/ops/op_factories.h"
 #include "runtime/ops/xnn_convolution.h"
@@ -59,23 +63,60 @@ class XnnRunOp final : public PreparedOp {
   XnnOperator op_;
 };
 
+// Pixels per chunk of the SE squeeze at least; at most kMaxPoolChunks chunks.
+constexpr size_t kMinChunkPixels = 256;
+constexpr size_t kMaxPoolChunks = 8;
+
+inline float to_float(float v) { return v; }
+inline float to_float(uint16_t h) { return half_bits_to_float(h); }
+inline void from_float(float v, float* out) { *out = v; }
+inline void from_float(float v, uint16_t* out) { *out = float_to_half_bits(v); }
+
+// The SE squeeze in pixel chunks: each chunk's mean, then their pixel-weighted sum. Split by
+// pixels, each thread reads the rows it wrote in the op before (a serial squeeze at 2 threads
+// pulled half of a 1.5-2 MB map from the other core, and the Mul after it paid for the shared
+// lines again). The chunks depend only on the shape, so every thread count gives the same bits.
 template <typename Element, typename Table>
 class GlobalAveragePoolOp final : public PreparedOp {
  public:
   GlobalAveragePoolOp(const Element* in, size_t pixels, int channels, Element* out, const Table* k)
-      : in_(in), pixels_(pixels), channels_(channels), out_(out), k_(k) {}
-  Status run(pthreadpool_t) override {
-    // One call: the SE squeeze reads at most a few hundred KB, less than a thread hand-off costs.
-    k_->global_avg_pool(in_, pixels_, channels_, out_, 0, channels_);
+      : in_(in), pixels_(pixels), channels_(channels), out_(out), k_(k) {
+    chunks_ = std::min(kMaxPoolChunks, std::max<size_t>(1, pixels / kMinChunkPixels));
+    chunk_pixels_ = (pixels + chunks_ - 1) / chunks_;
+    chunks_ = (pixels + chunk_pixels_ - 1) / chunk_pixels_;
+    if (chunks_ > 1) means_.resize(chunks_ * static_cast<size_t>(channels));  // at prepare: run never allocates
+  }
+  Status run(pthreadpool_t pool) override {
+    if (chunks_ == 1) {
+      k_->global_avg_pool(in_, pixels_, channels_, out_, 0, channels_);
+      return Status();
+    }
+    parallel_for(pool, chunks_, 1, chunk_means, this);
+    const size_t c_count = static_cast<size_t>(channels_);
+    for (size_t c = 0; c < c_count; ++c) {
+      float sum = 0;
+      for (size_t k = 0; k < chunks_; ++k) sum += to_float(means_[k * c_count + c]) * static_cast<float>(pixels_in(k));
+      from_float(sum / static_cast<float>(pixels_), &out_[c]);
+    }
     return Status();
   }
 
  private:
+  size_t pixels_in(size_t chunk) const { return std::min(chunk_pixels_, pixels_ - chunk * chunk_pixels_); }
+  static void chunk_means(void* self, size_t begin, size_t count) {
+    auto* p = static_cast<GlobalAveragePoolOp*>(self);
+    const size_t c_count = static_cast<size_t>(p->channels_);
+    for (size_t k = begin; k < begin + count; ++k)
+      p->k_->global_avg_pool(p->in_ + k * p->chunk_pixels_ * c_count, p->pixels_in(k), p->channels_,
+                             p->means_.data() + k * c_count, 0, p->channels_);
+  }
   const Element* in_;
   size_t pixels_;
   int channels_;
   Element* out_;
   const Table* k_;
+  size_t chunks_ = 1, chunk_pixels_ = 0;
+  std::vector<Element> means_;  // [chunk][channel]
 };
 
 }  // namespace

@@ -16,6 +16,7 @@
 #include "runtime/session.h"
 #include "tests/support/egp_builder.h"
 #include "tests/support/egp_reference_executor.h"
+#include "tests/support/session_run.h"
 #include "tests/support/test_random.h"
 
 namespace egp {
@@ -144,31 +145,6 @@ std::vector<float> blocked(const std::vector<float>& grouped, const Conv& cv) {
   return out;
 }
 
-struct Run {
-  std::vector<float> output;
-  int threads;
-  double regions;
-};
-
-Run run_session(const std::vector<uint8_t>& file, int threads, Precision precision, const std::vector<float>& input) {
-  std::unique_ptr<Model> model;
-  Status st = Model::load_buffer(file.data(), file.size(), &model);
-  REQUIRE_MESSAGE(st.ok(), st.to_string());
-  SessionOptions options;
-  options.threads = threads;
-  options.adapt_threads = false;
-  options.precision = precision;
-  std::unique_ptr<Session> session;
-  st = Session::create(*model, options, &session);
-  REQUIRE_MESSAGE(st.ok(), st.to_string());
-  for (int i = 0; i < 2; ++i) {
-    st = session->run(input.data(), input.size());
-    REQUIRE_MESSAGE(st.ok(), st.to_string());
-  }
-  const TensorView& out = session->output(0);
-  return {std::vector<float>(out.data, out.data + out.elements), session->threads(), session->parallel_regions_per_frame()};
-}
-
 const Shape kShapes[] = {
     {7, 9, 13, 2, 3, 1, fb::Activation::NONE},   // stride 1: pads 1,1,1,1
     {8, 11, 13, 2, 3, 2, fb::Activation::NONE},  // stride 2: pads 0,1,1,1 (top 0, bottom 1)
@@ -210,7 +186,7 @@ TEST_CASE("depthwise multiplier: blocked outputs match the grouped conv they sta
         for (int threads : {1, 2}) {
           INFO("weights " << (half_weights ? "fp16" : "fp32") << ", precision " << precision_name(precision) << ", threads "
                           << threads);
-          const Run run = run_session(file, threads, precision, input);
+          const test::SessionRun run = test::run_fixed_threads(file, threads, precision, input, 2);
           REQUIRE(run.output.size() == want.size());
           double max_err = 0.0;
           size_t worst = 0;
@@ -235,8 +211,8 @@ TEST_CASE("depthwise multiplier: each multiple is one parallel region") {
     // Large enough (2^18 multiply-adds at m = 1) for the session to run it on the pool.
     const Conv cv = make_conv({48, 48, 16, m, 3, 1, fb::Activation::NONE}, rng);
     const std::vector<float> input = test::random_floats(rng, 48 * 48 * 16, -1.0f, 1.0f);
-    const Run one = run_session(depthwise_file(cv), 1, Precision::kFp32, input);
-    const Run two = run_session(depthwise_file(cv), 2, Precision::kFp32, input);
+    const test::SessionRun one = test::run_fixed_threads(depthwise_file(cv), 1, Precision::kFp32, input, 2);
+    const test::SessionRun two = test::run_fixed_threads(depthwise_file(cv), 2, Precision::kFp32, input, 2);
     CAPTURE(m);
     CHECK(one.regions == 0.0);
     if (two.threads == 1) {  // a one-core machine caps the request
