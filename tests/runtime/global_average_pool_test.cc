@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 #include "runtime/precision.h"
 #include "tests/support/egp_builder.h"
@@ -55,7 +56,9 @@ TEST_CASE("global average pool: pixel chunks give the mean, the same bits at 1 a
     const std::vector<uint8_t> file = pool_file(s);
     for (Precision precision : {Precision::kFp32, Precision::kFp16}) {
       if (precision == Precision::kFp16 && !fp16) continue;
-      INFO("precision " << precision_name(precision));
+      INFO("precision " << std::string(precision_name(precision)));
+      // An fp16 session converts its input and its outputs in one region each.
+      const double conversions = precision == Precision::kFp16 ? 2.0 : 0.0;
       // fp16 rounds the inputs, each chunk's mean and the result (2^-11 relative each).
       const double tolerance = precision == Precision::kFp32 ? 2e-6 : 3e-3;
       const test::SessionRun one = test::run_fixed_threads(file, 1, precision, input);
@@ -69,9 +72,9 @@ TEST_CASE("global average pool: pixel chunks give the mean, the same bits at 1 a
       if (two.threads == 1) {
         MESSAGE("one core only: the session runs on the caller's thread");
       } else if (pixels >= 512 && pixels * c >= (size_t{1} << 14)) {
-        CHECK(two.regions == 2.0);  // the chunks on the pool, then the frame's end sending the workers to sleep
+        CHECK(two.regions == conversions + 2.0);  // the chunks, then the frame's end sending the workers to sleep
       } else {
-        CHECK(two.regions == 1.0);
+        CHECK(two.regions == conversions + 1.0);
       }
     }
   }
