@@ -178,6 +178,25 @@ class MetricsTest(unittest.TestCase):
         summary = metrics.summarise([scored, metrics.score_frame({"detected": False}, label)])
         self.assertEqual(summary["detection_rate"], 0.5)
 
+    def test_pose_delta_and_run_comparison(self):
+        from tools.compare_pose_runs import compare
+        _, label = scene.make_frame(5, "test", 1)
+        R, t = pose(label)
+        a = {"detected": True, "rotation": rodrigues_vector(R).tolist(), "translation": t.tolist(), "hand": label["hand"]}
+        b = dict(a, rotation=rodrigues_vector(scene.axis_rotation(2, 0.5) @ R).tolist(),
+                 translation=(t + [0.0, 0.0, 0.002]).tolist(),
+                 hand=(np.asarray(label["hand"]) + [0.0, 0.0005, 0.0]).tolist())
+        d = metrics.pose_delta(a, b)
+        self.assertAlmostEqual(d["rotation_rad"], math.radians(0.5), places=9)
+        self.assertAlmostEqual(d["translation_mm"], 2.0, places=9)
+        self.assertAlmostEqual(d["hand_mm"], 0.5, places=9)
+        r = compare([a, a, b], [b, {"detected": False}, b])
+        self.assertEqual((r["frames"], r["both_detected"], r["one_detected"]), (3, 2, 1))
+        self.assertAlmostEqual(r["translation_mm"]["max"], 2.0, places=9)
+        self.assertAlmostEqual(r["translation_mm"]["median"], 1.0, places=9)
+        with self.assertRaises(ValueError):
+            compare([a], [a, b])
+
 
 class MakeDatasetTest(unittest.TestCase):
     def test_writes_images_and_labels(self):

@@ -62,6 +62,17 @@ def score_frame(prediction, label):
     }
 
 
+def pose_delta(a, b):
+    """How far two predictions of one frame are apart (e.g. fp16 against fp32 arithmetic): the angle
+    between their rotations (radians), their translations (mm) and their hands (mean joint, mm)."""
+    R_a, R_b = rodrigues(a["rotation"]), rodrigues(b["rotation"])
+    return {
+        "rotation_rad": float(np.radians(rotation_error_deg(R_a, R_b))),
+        "translation_mm": float(1000.0 * np.linalg.norm(np.asarray(a["translation"]) - np.asarray(b["translation"]))),
+        "hand_mm": float(1000.0 * np.linalg.norm(np.asarray(a["hand"]) - np.asarray(b["hand"]), axis=1).mean()),
+    }
+
+
 def summarise(frames):
     """Detection rate over all frames; error means and medians over the frames detected (IoU >= 0.5)."""
     detected = [f for f in frames if f["detected"]]
