@@ -1,6 +1,5 @@
 #include "runtime/ops/output_convolution_f32.h"
 
-#include <limits>
 #include <vector>
 
 namespace egp {
@@ -73,9 +72,6 @@ Status create_output_convolution_f32(const OpContext& ctx, const ConvolutionSpec
   shape.in_pixels = shape.h * shape.w;
   shape.cout = static_cast<size_t>(tensor_dim(outt, 3));
   shape.out_pixels = tensor_elements(outt) / shape.cout;
-  const size_t groups = static_cast<size_t>(s.groups);
-  const float inf = std::numeric_limits<float>::infinity();
-  const float out_min = s.activation == fb::Activation::RELU ? 0.0f : -inf;
   std::vector<float> widened_weights, widened_bias;
   const float* weights = float_weights(*ctx.model, s.weights, &widened_weights);
   const float* bias = float_weights(*ctx.model, s.bias, &widened_bias);
@@ -85,14 +81,9 @@ Status create_output_convolution_f32(const OpContext& ctx, const ConvolutionSpec
                                 "xnn_create_convert_nc_f16_f32"));
   XnnOperator widen(op);
   op = nullptr;
-  EGP_RETURN_IF_ERROR(xnn_check(
-      xnn_create_convolution2d_nhwc_f32(static_cast<uint32_t>(s.pad_top), static_cast<uint32_t>(s.pad_right),
-                                        static_cast<uint32_t>(s.pad_bottom), static_cast<uint32_t>(s.pad_left),
-                                        static_cast<uint32_t>(s.kernel_h), static_cast<uint32_t>(s.kernel_w),
-                                        static_cast<uint32_t>(s.stride_h), static_cast<uint32_t>(s.stride_w), 1, 1,
-                                        static_cast<uint32_t>(groups), shape.cin / groups, shape.cout / groups, shape.cin,
-                                        shape.cout, weights, bias, out_min, inf, kXnnOperatorFlags, &op),
-      ctx, "xnn_create_convolution2d_nhwc_f32"));
+  EGP_RETURN_IF_ERROR(xnn_check(create_convolution_operator(xnn_create_convolution2d_nhwc_f32, s, shape.cin, shape.cout, shape.cout,
+                                                            weights, bias, kXnnOperatorFlags, &op),
+                                ctx, "xnn_create_convolution2d_nhwc_f32"));
   XnnOperator conv(op);
   op = nullptr;
   EGP_RETURN_IF_ERROR(xnn_check(xnn_create_convert_nc_f32_f16(shape.cout, shape.cout, shape.cout, kXnnOperatorFlags, &op), ctx,

@@ -1,7 +1,6 @@
 #include "runtime/ops/xnn_convolution.h"
 
 #include <cstring>
-#include <limits>
 #include <vector>
 
 #include "runtime/format/half_float.h"
@@ -77,10 +76,7 @@ Status create_xnn_convolution(const OpContext& ctx, const ConvolutionSpec& s, st
   // output per group; more make it a per-group GEMM, ~10x slower): operator k writes channels
   // [k*cin, (k+1)*cin) of every output pixel, which is the blocked order of the format.
   const size_t multiplier = s.depthwise ? static_cast<size_t>(s.multiplier) : 1;
-  const size_t groups = s.depthwise ? cin : static_cast<size_t>(s.groups);
   const size_t op_out = s.depthwise ? cin : cout;  // output channels of one operator
-  const float inf = std::numeric_limits<float>::infinity();
-  const float out_min = s.activation == fb::Activation::RELU ? 0.0f : -inf;
   uint32_t flags = kXnnOperatorFlags | (s.depthwise ? XNN_FLAG_DEPTHWISE_CONVOLUTION : 0);
   ctx.model->prefetch_buffer(s.weights);
   // Scratch copies only have to live until the operators have packed them.
@@ -114,18 +110,14 @@ Status create_xnn_convolution(const OpContext& ctx, const ConvolutionSpec& s, st
     const void* op_bias = bias ? static_cast<const uint8_t*>(bias) + k * op_out * element_size : nullptr;
     void* output = reinterpret_cast<uint8_t*>(ctx.output()) + k * op_out * out_element_size;
     xnn_operator_t op = nullptr;
-    auto create = [&](auto create_fn, const auto* typed_weights, const auto* typed_bias) {
-      return create_fn(static_cast<uint32_t>(s.pad_top), static_cast<uint32_t>(s.pad_right), static_cast<uint32_t>(s.pad_bottom),
-                       static_cast<uint32_t>(s.pad_left), static_cast<uint32_t>(s.kernel_h), static_cast<uint32_t>(s.kernel_w),
-                       static_cast<uint32_t>(s.stride_h), static_cast<uint32_t>(s.stride_w), 1, 1, static_cast<uint32_t>(groups),
-                       cin / groups, op_out / groups, cin, cout, typed_weights, typed_bias, out_min, inf, flags, &op);
-    };
     if (ctx.half) {
-      EGP_RETURN_IF_ERROR(
-          xnn_check(create(xnn_create_convolution2d_nhwc_f16, op_weights, op_bias), ctx, "xnn_create_convolution2d_nhwc_f16"));
+      EGP_RETURN_IF_ERROR(xnn_check(create_convolution_operator(xnn_create_convolution2d_nhwc_f16, s, cin, op_out, cout, op_weights,
+                                                                op_bias, flags, &op),
+                                    ctx, "xnn_create_convolution2d_nhwc_f16"));
     } else {
-      EGP_RETURN_IF_ERROR(xnn_check(create(xnn_create_convolution2d_nhwc_f32, static_cast<const float*>(op_weights),
-                                           static_cast<const float*>(op_bias)),
+      EGP_RETURN_IF_ERROR(xnn_check(create_convolution_operator(xnn_create_convolution2d_nhwc_f32, s, cin, op_out, cout,
+                                                                static_cast<const float*>(op_weights),
+                                                                static_cast<const float*>(op_bias), flags, &op),
                                     ctx, "xnn_create_convolution2d_nhwc_f32"));
     }
     ops.emplace_back(op);

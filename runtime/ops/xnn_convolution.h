@@ -5,6 +5,7 @@
 
 #include <xnnpack.h>
 
+#include <limits>
 #include <vector>
 
 #include "runtime/ops/activation_pass.h"
@@ -54,6 +55,21 @@ class XnnOperator {
 };
 
 Status xnn_check(xnn_status status, const OpContext& ctx, const char* call);
+
+// XNNPACK's create call (create_fn: xnn_create_convolution2d_nhwc_f32 or _f16) for `spec` over
+// `cin` input channels, one operator writing `op_out` of the `cout` channels of each output pixel
+// (all of them, or one depthwise multiple), clamped below at 0 for a fused relu.
+template <typename CreateFn, typename Weight>
+xnn_status create_convolution_operator(CreateFn create_fn, const ConvolutionSpec& s, size_t cin, size_t op_out, size_t cout,
+                                       const Weight* weights, const Weight* bias, uint32_t flags, xnn_operator_t* op) {
+  const size_t groups = s.depthwise ? cin : static_cast<size_t>(s.groups);
+  const float inf = std::numeric_limits<float>::infinity();
+  const float out_min = s.activation == fb::Activation::RELU ? 0.0f : -inf;
+  return create_fn(static_cast<uint32_t>(s.pad_top), static_cast<uint32_t>(s.pad_right), static_cast<uint32_t>(s.pad_bottom),
+                   static_cast<uint32_t>(s.pad_left), static_cast<uint32_t>(s.kernel_h), static_cast<uint32_t>(s.kernel_w),
+                   static_cast<uint32_t>(s.stride_h), static_cast<uint32_t>(s.stride_w), 1, 1, static_cast<uint32_t>(groups),
+                   cin / groups, op_out / groups, cin, cout, weights, bias, out_min, inf, flags, op);
+}
 
 // XNNPACK's f32 operators read fp32 weights: a FLOAT32 buffer is returned as mapped; a FLOAT16
 // one is widened into `scratch`, which only has to live until the operator has packed it.
