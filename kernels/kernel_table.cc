@@ -25,15 +25,17 @@ constexpr KernelTable kNeonTable = EGP_KERNEL_TABLE(Isa::kNeon, "neon", neon, sc
 
 #undef EGP_KERNEL_TABLE
 
-#define EGP_HALF_KERNEL_TABLE(name_string, suffix)                                                            \
-  HalfKernelTable {                                                                                           \
-    name_string, swish_##suffix, sigmoid_##suffix, add_##suffix, channel_scale_##suffix,                      \
-        global_avg_pool_##suffix, maxpool2d_zero_##suffix, upsample2x_nearest_##suffix, weighted_sum_##suffix \
+// copy_suffix as above: the NEON FP16 table copies halves with the portable twin.
+#define EGP_HALF_KERNEL_TABLE(name_string, suffix, copy_suffix)                                                \
+  HalfKernelTable {                                                                                            \
+    name_string, swish_##suffix, sigmoid_##suffix, add_##suffix, channel_scale_##suffix,                       \
+        global_avg_pool_##suffix, maxpool2d_zero_##suffix, upsample2x_nearest_##suffix, weighted_sum_##suffix, \
+        strided_copy_##copy_suffix                                                                             \
   }
 
-constexpr HalfKernelTable kHalfRefTable = EGP_HALF_KERNEL_TABLE("ref", f16_ref);
+constexpr HalfKernelTable kHalfRefTable = EGP_HALF_KERNEL_TABLE("ref", f16_ref, f16_ref);
 #if EGP_KERNELS_NEON
-constexpr HalfKernelTable kHalfNeonTable = EGP_HALF_KERNEL_TABLE("neon_f16", f16_neon);
+constexpr HalfKernelTable kHalfNeonTable = EGP_HALF_KERNEL_TABLE("neon_f16", f16_neon, f16_scalar);
 #endif
 
 #undef EGP_HALF_KERNEL_TABLE

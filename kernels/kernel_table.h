@@ -40,6 +40,7 @@ struct HalfKernelTable {
   MaxPool2dZeroF16Fn maxpool2d_zero;
   Upsample2xNearestF16Fn upsample2x_nearest;
   WeightedSumF16Fn weighted_sum;
+  StridedCopyF16Fn strided_copy;
 };
 
 // The *_f16_ref twins.

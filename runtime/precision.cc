@@ -23,18 +23,6 @@ bool parse_precision(const std::string& name, Precision* out) {
   return false;
 }
 
-namespace {
-
-// Every op type has an fp16 path but Copy (the converter's general data movement): an explicit
-// fp16 session of such a graph fails at prepare, naming the op.
-bool graph_runs_in_fp16(const Model& model) {
-  for (const fb::Op* op : *model.graph().ops())
-    if (op->params_type() == fb::OpParams::Copy) return false;
-  return true;
-}
-
-}  // namespace
-
 bool fp16_arithmetic_supported() { return kernels::fp16_arithmetic_available(); }
 
 Status resolve_precision(Precision requested, const Model& model, Precision* out) {
@@ -43,8 +31,7 @@ Status resolve_precision(Precision requested, const Model& model, Precision* out
       *out = Precision::kFp32;
       return Status();
     case Precision::kAuto:
-      *out = fp16_arithmetic_supported() && model.has_half_weights() && graph_runs_in_fp16(model) ? Precision::kFp16
-                                                                                                    : Precision::kFp32;
+      *out = fp16_arithmetic_supported() && model.has_half_weights() ? Precision::kFp16 : Precision::kFp32;
       return Status();
     case Precision::kFp16:
       if (!fp16_arithmetic_supported())

@@ -11,8 +11,7 @@
 namespace egp {
 
 enum class Precision {
-  kAuto,  // fp16 where the CPU has FP16 arithmetic, the model stores fp16 weights and every op
-          // has an fp16 path (all but Copy), else fp32
+  kAuto,  // fp16 where the CPU has FP16 arithmetic and the model stores fp16 weights, else fp32
   kFp32,  // fp32 arithmetic; fp16 weights are widened to fp32 at prepare
   kFp16,  // fp16 arithmetic; fails on a CPU (or build) without it
 };

@@ -2,7 +2,10 @@
 
 namespace egp::kernels {
 
-void strided_copy_ref(const StridedCopyParams& params, const float* src, float* dst, int64_t begin, int64_t end) {
+namespace {
+
+template <typename Element>
+void copy_each(const StridedCopyParams& params, const Element* src, Element* dst, int64_t begin, int64_t end) {
   // Every element on its own: decompose the flat index of the inner dimensions.
   int64_t inner = 1;
   for (int d = 1; d < params.rank; ++d) inner *= params.dims[d];
@@ -18,6 +21,17 @@ void strided_copy_ref(const StridedCopyParams& params, const float* src, float* 
       dst[t] = src[s];
     }
   }
+}
+
+}  // namespace
+
+void strided_copy_ref(const StridedCopyParams& params, const float* src, float* dst, int64_t begin, int64_t end) {
+  copy_each(params, src, dst, begin, end);
+}
+
+void strided_copy_f16_ref(const StridedCopyParams& params, const uint16_t* src, uint16_t* dst, int64_t begin,
+                          int64_t end) {
+  copy_each(params, src, dst, begin, end);
 }
 
 }  // namespace egp::kernels

@@ -5,29 +5,31 @@
 namespace egp::kernels {
 namespace {
 
-// Tile edge of the blocked 2-D transpose: 32x32 floats in and out stay within L1.
+// Tile edge of the blocked 2-D transpose: 32x32 elements in and out stay within L1.
 constexpr int64_t kTile = 32;
 
 // dst[i*ds0 + j*ds1] = src[i*ss0 + j*ss1] over [i0, i1) x [0, n1), blocked so both sides touch
 // cache lines a tile at a time.
-void copy_2d_blocked(const float* src, float* dst, int64_t i0, int64_t i1, int64_t n1, int64_t ss0, int64_t ss1,
+template <typename Element>
+void copy_2d_blocked(const Element* src, Element* dst, int64_t i0, int64_t i1, int64_t n1, int64_t ss0, int64_t ss1,
                      int64_t ds0, int64_t ds1) {
   for (int64_t ib = i0; ib < i1; ib += kTile) {
     const int64_t ie = ib + kTile < i1 ? ib + kTile : i1;
     for (int64_t jb = 0; jb < n1; jb += kTile) {
       const int64_t je = jb + kTile < n1 ? jb + kTile : n1;
       for (int64_t i = ib; i < ie; ++i) {
-        const float* s = src + i * ss0;
-        float* t = dst + i * ds0;
+        const Element* s = src + i * ss0;
+        Element* t = dst + i * ds0;
         for (int64_t j = jb; j < je; ++j) t[j * ds1] = s[j * ss1];
       }
     }
   }
 }
 
-void copy_row(const float* src, float* dst, int64_t n, int64_t ss, int64_t ds) {
+template <typename Element>
+void copy_row(const Element* src, Element* dst, int64_t n, int64_t ss, int64_t ds) {
   if (ss == 1 && ds == 1) {
-    std::memcpy(dst, src, static_cast<size_t>(n) * sizeof(float));
+    std::memcpy(dst, src, static_cast<size_t>(n) * sizeof(Element));
   } else if (ds == 1) {
     for (int64_t j = 0; j < n; ++j) dst[j] = src[j * ss];
   } else {
@@ -35,9 +37,8 @@ void copy_row(const float* src, float* dst, int64_t n, int64_t ss, int64_t ds) {
   }
 }
 
-}  // namespace
-
-void strided_copy_scalar(const StridedCopyParams& p, const float* src, float* dst, int64_t begin, int64_t end) {
+template <typename Element>
+void copy_strided(const StridedCopyParams& p, const Element* src, Element* dst, int64_t begin, int64_t end) {
   const int r = p.rank;
   const int64_t n_inner = p.dims[r - 1], ss = p.src_strides[r - 1], ds = p.dst_strides[r - 1];
   if (r == 1) {
@@ -72,6 +73,16 @@ void strided_copy_scalar(const StridedCopyParams& p, const float* src, float* ds
       if (d < 1) break;
     }
   }
+}
+
+}  // namespace
+
+void strided_copy_scalar(const StridedCopyParams& p, const float* src, float* dst, int64_t begin, int64_t end) {
+  copy_strided(p, src, dst, begin, end);
+}
+
+void strided_copy_f16_scalar(const StridedCopyParams& p, const uint16_t* src, uint16_t* dst, int64_t begin, int64_t end) {
+  copy_strided(p, src, dst, begin, end);
 }
 
 void coalesce_strided_copy(StridedCopyParams* p) {

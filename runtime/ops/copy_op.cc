@@ -10,19 +10,22 @@
 namespace egp {
 namespace {
 
+// Element is float (an fp32 session) or uint16_t halves (fp16), moved bit for bit.
+template <typename Element>
 struct PreparedPiece {
   kernels::StridedCopyParams params;
-  const float* src;
-  float* dst;
-  kernels::StridedCopyFn copy;
+  const Element* src;
+  Element* dst;
+  void (*copy)(const kernels::StridedCopyParams&, const Element*, Element*, int64_t, int64_t);
   size_t rows_per_tile;
 };
 
+template <typename Element>
 class CopyOp final : public PreparedOp {
  public:
-  explicit CopyOp(std::vector<PreparedPiece> pieces) : pieces_(std::move(pieces)) {}
+  explicit CopyOp(std::vector<PreparedPiece<Element>> pieces) : pieces_(std::move(pieces)) {}
   Status run(pthreadpool_t pool) override {
-    for (PreparedPiece& piece : pieces_) {
+    for (PreparedPiece<Element>& piece : pieces_) {
       parallel_for(pool, static_cast<size_t>(piece.params.dims[0]), piece.rows_per_tile, tile, &piece);
     }
     return Status();
@@ -30,23 +33,24 @@ class CopyOp final : public PreparedOp {
 
  private:
   static void tile(void* context, size_t begin, size_t count) {
-    const auto* p = static_cast<const PreparedPiece*>(context);
+    const auto* p = static_cast<const PreparedPiece<Element>*>(context);
     p->copy(p->params, p->src, p->dst, static_cast<int64_t>(begin), static_cast<int64_t>(begin + count));
   }
-  std::vector<PreparedPiece> pieces_;
+  std::vector<PreparedPiece<Element>> pieces_;
 };
 
-}  // namespace
-
-Status create_copy_op(const OpContext& ctx, std::unique_ptr<PreparedOp>* out) {
-  if (ctx.half)
-    return unsupported(ctx.describe() + ": the general data movement (Copy) has no fp16 path yet; run with precision fp32");
+// The op's pieces over tensors of Element, read through `input` / `output` (the op's arena
+// addresses as Element).
+template <typename Element>
+std::unique_ptr<PreparedOp> make_copy_op(const OpContext& ctx, Element* (*address)(const OpContext&, uint32_t, bool),
+                                         void (*copy)(const kernels::StridedCopyParams&, const Element*, Element*, int64_t,
+                                                      int64_t)) {
   // Model::load checked every piece: input index, rank, and that all addresses lie inside.
   const auto* pieces = ctx.op->params_as_Copy()->pieces();
-  std::vector<PreparedPiece> prepared;
+  std::vector<PreparedPiece<Element>> prepared;
   prepared.reserve(pieces->size());
   for (const fb::CopyPiece* piece : *pieces) {
-    PreparedPiece p;
+    PreparedPiece<Element> p;
     p.params.rank = static_cast<int>(piece->dims()->size());
     for (int d = 0; d < p.params.rank; ++d) {
       p.params.dims[d] = piece->dims()->Get(static_cast<uint32_t>(d));
@@ -54,15 +58,25 @@ Status create_copy_op(const OpContext& ctx, std::unique_ptr<PreparedOp>* out) {
       p.params.dst_strides[d] = piece->dst_strides()->Get(static_cast<uint32_t>(d));
     }
     kernels::coalesce_strided_copy(&p.params);
-    p.src = ctx.input(static_cast<uint32_t>(piece->input())) + piece->src_offset();
-    p.dst = ctx.output() + piece->dst_offset();
-    p.copy = ctx.kernels->strided_copy;
+    p.src = address(ctx, static_cast<uint32_t>(piece->input()), false) + piece->src_offset();
+    p.dst = address(ctx, 0, true) + piece->dst_offset();
+    p.copy = copy;
     int64_t row = 1;
     for (int d = 1; d < p.params.rank; ++d) row *= p.params.dims[d];
     p.rows_per_tile = std::max<size_t>(1, kElementwiseTile / static_cast<size_t>(row));
     prepared.push_back(p);
   }
-  *out = std::make_unique<CopyOp>(std::move(prepared));
+  return std::make_unique<CopyOp<Element>>(std::move(prepared));
+}
+
+float* float_address(const OpContext& ctx, uint32_t i, bool output) { return output ? ctx.output(i) : ctx.input(i); }
+uint16_t* half_address(const OpContext& ctx, uint32_t i, bool output) { return output ? ctx.output_half(i) : ctx.input_half(i); }
+
+}  // namespace
+
+Status create_copy_op(const OpContext& ctx, std::unique_ptr<PreparedOp>* out) {
+  *out = ctx.half ? make_copy_op<uint16_t>(ctx, half_address, ctx.half_kernels->strided_copy)
+                  : make_copy_op<float>(ctx, float_address, ctx.kernels->strided_copy);
   return Status();
 }
 

@@ -88,7 +88,7 @@ TEST_CASE("f16: the table in use is the NEON FP16 one exactly where the CPU has 
 #endif
   for (const HalfKernelTable* t : {&best, &kernels::half_reference_kernel_table()}) {
     CHECK((t->swish && t->sigmoid && t->add && t->channel_scale && t->global_avg_pool && t->maxpool2d_zero &&
-           t->upsample2x_nearest && t->weighted_sum));
+           t->upsample2x_nearest && t->weighted_sum && t->strided_copy));
   }
 }
 

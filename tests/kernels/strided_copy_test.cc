@@ -118,6 +118,43 @@ TEST_CASE("strided_copy: every ISA and the coalesced form match the reference on
   }
 }
 
+TEST_CASE("f16: strided copy of halves matches the float copy's pattern, bit for bit") {
+  // The float reference on the same index pattern says where each half must land; halves
+  // with random bits (NaN and infinity patterns included) must arrive unchanged, and nothing
+  // outside the copied elements may change.
+  auto rng = make_rng(1702);
+  const kernels::HalfKernelTable* tables[] = {&kernels::half_reference_kernel_table(), &kernels::best_half_kernel_table()};
+  constexpr uint16_t kUntouched = 0xBEEF;
+  for (int iteration = 0; iteration < 300; ++iteration) {
+    RandomCase c = random_case(rng);
+    if (iteration % 10 == 0) {  // now and then a transpose large enough for the tiled path
+      const int64_t rows = random_int(rng, 33, 70), cols = random_int(rng, 33, 70);
+      c.params = params_of({rows, cols}, {1, rows}, {cols, 1});
+      c.src_offset = c.dst_offset = 0;
+      c.src_size = c.dst_size = static_cast<size_t>(rows * cols);
+    }
+    CAPTURE(iteration);
+    CAPTURE(c.params.rank);
+    std::vector<uint16_t> x(c.src_size);
+    for (uint16_t& h : x) h = static_cast<uint16_t>(rng());
+    std::vector<float> index_of(c.src_size), landed(c.dst_size, -1.0f);
+    std::iota(index_of.begin(), index_of.end(), 0.0f);
+    kernels::strided_copy_ref(c.params, index_of.data() + c.src_offset, landed.data() + c.dst_offset, 0, c.params.dims[0]);
+    std::vector<uint16_t> want(c.dst_size, kUntouched);
+    for (size_t i = 0; i < c.dst_size; ++i)
+      if (landed[i] >= 0.0f) want[i] = x[static_cast<size_t>(landed[i])];
+    for (const kernels::HalfKernelTable* t : tables) {
+      INFO("table " << std::string(t->name));
+      std::vector<uint16_t> out(c.dst_size, kUntouched);
+      for_random_ranges(rng, static_cast<size_t>(c.params.dims[0]), [&](size_t b, size_t e) {
+        t->strided_copy(c.params, x.data() + c.src_offset, out.data() + c.dst_offset, static_cast<int64_t>(b),
+                        static_cast<int64_t>(e));
+      });
+      CHECK(out == want);
+    }
+  }
+}
+
 TEST_CASE("strided_copy: large 2-D and 4-D transposes take the tiled path and stay exact") {
   auto rng = make_rng(1702);
   // [1,C,H,W] NCHW -> NHWC and back, sizes around the tile edge.

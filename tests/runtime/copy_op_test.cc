@@ -1,12 +1,15 @@
 // The Copy op: the loader rejects pieces that would read or write outside their tensors or not
 // cover the output; a valid Copy (transpose + concat of two inputs) runs exactly at 1 and 2
-// threads through the session.
+// threads through the session, over floats and (where the CPU has FP16 arithmetic) halves.
 #include <doctest/doctest.h>
 
 #include <numeric>
+#include <string>
 
+#include "runtime/precision.h"
 #include "runtime/session.h"
 #include "tests/support/egp_builder.h"
+#include "tests/support/session_run.h"
 
 namespace egp {
 namespace {
@@ -44,23 +47,22 @@ std::vector<PieceSpec> transpose_concat() {
 
 Status load(const std::vector<uint8_t>& f, std::unique_ptr<Model>* m) { return Model::load_buffer(f.data(), f.size(), m); }
 
-TEST_CASE("copy: a transpose + concat of two inputs runs exactly at 1 and 2 threads") {
-  std::unique_ptr<Model> model;
+TEST_CASE("copy: a transpose + concat of two inputs runs exactly at 1 and 2 threads, in fp32 and fp16") {
   const std::vector<uint8_t> f = copy_file(transpose_concat());
-  const Status st = load(f, &model);
-  REQUIRE_MESSAGE(st.ok(), st.to_string());
-  for (int threads : {1, 2}) {
-    SessionOptions options;
-    options.threads = threads;
-    std::unique_ptr<Session> s;
-    REQUIRE(Session::create(*model, options, &s).ok());
-    std::vector<float> x(24);
-    std::iota(x.begin(), x.end(), 0.0f);
-    REQUIRE(s->run(x.data(), x.size()).ok());
-    const TensorView& out = s->output(0);
-    for (int k = 0; k < 2; ++k)
-      for (int c = 0; c < 4; ++c)
-        for (int p = 0; p < 6; ++p) CHECK(out.data[(k * 4 + c) * 6 + p] == x[p * 4 + c] * (k + 1));
+  std::vector<float> x(24);
+  std::iota(x.begin(), x.end(), 0.0f);  // 0..47 after doubling: exact in halves too
+  const bool fp16 = fp16_arithmetic_supported();
+  if (!fp16) MESSAGE("this CPU has no FP16 arithmetic: the fp16 sessions are not run here (the arm64 suite runs them)");
+  for (Precision precision : {Precision::kFp32, Precision::kFp16}) {
+    if (precision == Precision::kFp16 && !fp16) continue;
+    for (int threads : {1, 2}) {
+      INFO("precision " << std::string(precision_name(precision)) << ", threads " << threads);
+      const test::SessionRun run = test::run_fixed_threads(f, threads, precision, x);
+      REQUIRE(run.output.size() == 48);
+      for (int k = 0; k < 2; ++k)
+        for (int c = 0; c < 4; ++c)
+          for (int p = 0; p < 6; ++p) CHECK(run.output[(k * 4 + c) * 6 + p] == x[p * 4 + c] * (k + 1));
+    }
   }
 }
 
