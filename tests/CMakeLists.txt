@@ -274,6 +274,21 @@ ls '${EGP_CONVERTED_DIR}' | grep -c egp")
       set_tests_properties(cortex_a76/network_parity_fp16/${first} PROPERTIES FIXTURES_REQUIRED converted_models_fp16
                            ENVIRONMENT "EGP_MODELS_DIR=${EGP_MODELS_DIR};EGP_CONVERTED_DIR=${fp16_dir};EGP_EXPECTED_VARIANTS=1;EGP_PARITY_PRECISION=fp16;EGP_PARITY_TOLERANCE=${EGP_A76_FP16_PARITY_TOLERANCE};${EGP_A76_ENV}"
                            LABELS cortex_a76)
+      # The emulated equivalent export (its translation head is an egp Copy) in fp16 arithmetic:
+      # Copy over halves inside a whole network.
+      if(EGP_EMULATED_EQUIVALENT_PARITY)
+        set(equivalent_fp16_dir ${CMAKE_BINARY_DIR}/converted_equivalents_fp16)
+        add_test(NAME convert_equivalent_models_fp16
+                 COMMAND bash -c "set -e; rm -rf '${equivalent_fp16_dir}'; mkdir -p '${equivalent_fp16_dir}'; \
+'${EGP_HOST_EGOPOSE}' convert '${EGP_EQUIVALENT_MODELS_DIR}/${EGP_EMULATED_EQUIVALENT}.onnx' --precision fp16 \
+  -o '${equivalent_fp16_dir}/${EGP_EMULATED_EQUIVALENT}.egp' >/dev/null")
+        set_tests_properties(convert_equivalent_models_fp16 PROPERTIES FIXTURES_SETUP converted_equivalents_fp16)
+        add_test(NAME cortex_a76/equivalent_exports_parity_fp16/${EGP_EMULATED_EQUIVALENT} COMMAND egp_network_parity_tests)
+        set_tests_properties(cortex_a76/equivalent_exports_parity_fp16/${EGP_EMULATED_EQUIVALENT} PROPERTIES
+                             FIXTURES_REQUIRED converted_equivalents_fp16
+                             ENVIRONMENT "EGP_MODELS_DIR=${EGP_EQUIVALENT_MODELS_DIR};EGP_CONVERTED_DIR=${equivalent_fp16_dir};EGP_EXPECTED_VARIANTS=1;EGP_PARITY_PRECISION=fp16;EGP_PARITY_TOLERANCE=${EGP_A76_FP16_PARITY_TOLERANCE};${EGP_A76_ENV}"
+                             LABELS cortex_a76)
+      endif()
     endif()
   endif()
 endif()
