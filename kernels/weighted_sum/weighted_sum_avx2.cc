@@ -112,18 +112,14 @@ inline V input_value(const InputSlice& in, int x, size_t c_count, __m256i lanes,
   return set_nan(v, nan);
 }
 
-InputSlice make_slice(const WeightedSumParams& p, const internal::FusePlan& plan, const internal::FuseRow& row, int i, size_t c0) {
-  return internal::make_fuse_input_slice(p, plan, row, i, c0);
-}
-
 template <class V>
 void fuse_slice(const WeightedSumParams& p, const internal::FusePlan& plan, const internal::FuseRow& row, float* dst,
                 size_t c0, __m256i lanes) {
   const size_t c_count = plan.c_count;
   const int count = plan.count;
-  const InputSlice s0 = make_slice(p, plan, row, 0, c0);
-  const InputSlice s1 = count > 1 ? make_slice(p, plan, row, 1, c0) : s0;
-  const InputSlice s2 = count > 2 ? make_slice(p, plan, row, 2, c0) : s0;
+  const InputSlice s0 = internal::make_fuse_input_slice(p, plan, row, 0, c0);
+  const InputSlice s1 = count > 1 ? internal::make_fuse_input_slice(p, plan, row, 1, c0) : s0;
+  const InputSlice s2 = count > 2 ? internal::make_fuse_input_slice(p, plan, row, 2, c0) : s0;
   const __m256 w0 = _mm256_set1_ps(plan.weight[0]);
   const __m256 w1 = _mm256_set1_ps(count > 1 ? plan.weight[1] : 0.0f);
   const __m256 w2 = _mm256_set1_ps(count > 2 ? plan.weight[2] : 0.0f);

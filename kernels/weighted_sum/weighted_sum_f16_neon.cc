@@ -83,18 +83,14 @@ inline Slice<kVecs> input_value(const InputSlice& in, int x, size_t c_count, siz
   return vmax(v, vdupq_n_f16(static_cast<float16_t>(col_padded ? 0.0f : in.floor)));
 }
 
-InputSlice make_slice(const WeightedSumF16Params& p, const internal::FusePlan& plan, const internal::FuseRowOf<uint16_t>& row, int i, size_t c0) {
-  return internal::make_fuse_input_slice(p, plan, row, i, c0);
-}
-
 template <int kVecs>
 void fuse_slice(const WeightedSumF16Params& p, const internal::FusePlan& plan, const internal::FuseRowOf<uint16_t>& row,
                 uint16_t* dst, size_t c0, size_t lanes) {
   const size_t c_count = plan.c_count;
   const int count = plan.count;
-  const InputSlice s0 = make_slice(p, plan, row, 0, c0);
-  const InputSlice s1 = count > 1 ? make_slice(p, plan, row, 1, c0) : s0;
-  const InputSlice s2 = count > 2 ? make_slice(p, plan, row, 2, c0) : s0;
+  const InputSlice s0 = internal::make_fuse_input_slice(p, plan, row, 0, c0);
+  const InputSlice s1 = count > 1 ? internal::make_fuse_input_slice(p, plan, row, 1, c0) : s0;
+  const InputSlice s2 = count > 2 ? internal::make_fuse_input_slice(p, plan, row, 2, c0) : s0;
   const float16x8_t w0 = vdupq_n_f16(static_cast<float16_t>(plan.weight[0]));
   const float16x8_t w1 = vdupq_n_f16(static_cast<float16_t>(count > 1 ? plan.weight[1] : 0.0f));
   const float16x8_t w2 = vdupq_n_f16(static_cast<float16_t>(count > 2 ? plan.weight[2] : 0.0f));

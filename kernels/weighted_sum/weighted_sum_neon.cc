@@ -90,18 +90,14 @@ inline V input_value(const InputSlice& in, int x, size_t c_count, V& carry) {
   return vmax(v, vdupq_n_f32(col_padded ? 0.0f : in.floor));
 }
 
-InputSlice make_slice(const WeightedSumParams& p, const internal::FusePlan& plan, const internal::FuseRow& row, int i, size_t c0) {
-  return internal::make_fuse_input_slice(p, plan, row, i, c0);
-}
-
 template <class V>
 void fuse_slice(const WeightedSumParams& p, const internal::FusePlan& plan, const internal::FuseRow& row, float* dst,
                 size_t c0) {
   const size_t c_count = plan.c_count;
   const int count = plan.count;
-  const InputSlice s0 = make_slice(p, plan, row, 0, c0);
-  const InputSlice s1 = count > 1 ? make_slice(p, plan, row, 1, c0) : s0;
-  const InputSlice s2 = count > 2 ? make_slice(p, plan, row, 2, c0) : s0;
+  const InputSlice s0 = internal::make_fuse_input_slice(p, plan, row, 0, c0);
+  const InputSlice s1 = count > 1 ? internal::make_fuse_input_slice(p, plan, row, 1, c0) : s0;
+  const InputSlice s2 = count > 2 ? internal::make_fuse_input_slice(p, plan, row, 2, c0) : s0;
   const float32x4_t w0 = vdupq_n_f32(plan.weight[0]);
   const float32x4_t w1 = vdupq_n_f32(count > 1 ? plan.weight[1] : 0.0f);
   const float32x4_t w2 = vdupq_n_f32(count > 2 ? plan.weight[2] : 0.0f);

@@ -39,10 +39,10 @@ class CopyOp final : public PreparedOp {
   std::vector<PreparedPiece<Element>> pieces_;
 };
 
-// The op's pieces over tensors of Element, read through `input` / `output` (the op's arena
-// addresses as Element).
+// The op's pieces over tensors of Element (the arena holds halves in an fp16 session), copied by
+// `copy`.
 template <typename Element>
-std::unique_ptr<PreparedOp> make_copy_op(const OpContext& ctx, Element* (*address)(const OpContext&, uint32_t, bool),
+std::unique_ptr<PreparedOp> make_copy_op(const OpContext& ctx,
                                          void (*copy)(const kernels::StridedCopyParams&, const Element*, Element*, int64_t,
                                                       int64_t)) {
   // Model::load checked every piece: input index, rank, and that all addresses lie inside.
@@ -58,8 +58,8 @@ std::unique_ptr<PreparedOp> make_copy_op(const OpContext& ctx, Element* (*addres
       p.params.dst_strides[d] = piece->dst_strides()->Get(static_cast<uint32_t>(d));
     }
     kernels::coalesce_strided_copy(&p.params);
-    p.src = address(ctx, static_cast<uint32_t>(piece->input()), false) + piece->src_offset();
-    p.dst = address(ctx, 0, true) + piece->dst_offset();
+    p.src = reinterpret_cast<const Element*>(ctx.input(static_cast<uint32_t>(piece->input()))) + piece->src_offset();
+    p.dst = reinterpret_cast<Element*>(ctx.output()) + piece->dst_offset();
     p.copy = copy;
     int64_t row = 1;
     for (int d = 1; d < p.params.rank; ++d) row *= p.params.dims[d];
@@ -69,14 +69,10 @@ std::unique_ptr<PreparedOp> make_copy_op(const OpContext& ctx, Element* (*addres
   return std::make_unique<CopyOp<Element>>(std::move(prepared));
 }
 
-float* float_address(const OpContext& ctx, uint32_t i, bool output) { return output ? ctx.output(i) : ctx.input(i); }
-uint16_t* half_address(const OpContext& ctx, uint32_t i, bool output) { return output ? ctx.output_half(i) : ctx.input_half(i); }
-
 }  // namespace
 
 Status create_copy_op(const OpContext& ctx, std::unique_ptr<PreparedOp>* out) {
-  *out = ctx.half ? make_copy_op<uint16_t>(ctx, half_address, ctx.half_kernels->strided_copy)
-                  : make_copy_op<float>(ctx, float_address, ctx.kernels->strided_copy);
+  *out = ctx.half ? make_copy_op<uint16_t>(ctx, ctx.half_kernels->strided_copy) : make_copy_op<float>(ctx, ctx.kernels->strided_copy);
   return Status();
 }
 

@@ -6,8 +6,7 @@
 #include <limits>
 #include <vector>
 
-#include "runtime/format/half_float.h"
-
+#include "kernels/half.h"
 #include "runtime/ops/op_factories.h"
 #include "runtime/ops/xnn_convolution.h"
 
@@ -67,11 +66,6 @@ class XnnRunOp final : public PreparedOp {
 constexpr size_t kMinChunkPixels = 256;
 constexpr size_t kMaxPoolChunks = 8;
 
-inline float to_float(float v) { return v; }
-inline float to_float(uint16_t h) { return half_bits_to_float(h); }
-inline void from_float(float v, float* out) { *out = v; }
-inline void from_float(float v, uint16_t* out) { *out = float_to_half_bits(v); }
-
 // The SE squeeze in pixel chunks: each chunk's mean, then their pixel-weighted sum. Split by
 // pixels, each thread reads the rows it wrote in the op before (a serial squeeze at 2 threads
 // pulled half of a 1.5-2 MB map from the other core, and the Mul after it paid for the shared
@@ -95,8 +89,8 @@ class GlobalAveragePoolOp final : public PreparedOp {
     const size_t c_count = static_cast<size_t>(channels_);
     for (size_t c = 0; c < c_count; ++c) {
       float sum = 0;
-      for (size_t k = 0; k < chunks_; ++k) sum += to_float(means_[k * c_count + c]) * static_cast<float>(pixels_in(k));
-      from_float(sum / static_cast<float>(pixels_), &out_[c]);
+      for (size_t k = 0; k < chunks_; ++k) sum += kernels::to_float(means_[k * c_count + c]) * static_cast<float>(pixels_in(k));
+      out_[c] = kernels::from_float<Element>(sum / static_cast<float>(pixels_));
     }
     return Status();
   }

@@ -43,6 +43,15 @@ def rodrigues(vector):
     return np.eye(3) + np.sin(theta) * K + (1 - np.cos(theta)) * (K @ K)
 
 
+def translation_mm(t_a_m, t_b_m):
+    return float(1000.0 * np.linalg.norm(np.asarray(t_a_m) - np.asarray(t_b_m)))
+
+
+def hand_mm(hand_a_m, hand_b_m):
+    """Mean joint distance of two 21x3 hands in metres, in mm."""
+    return float(1000.0 * np.linalg.norm(np.asarray(hand_a_m) - np.asarray(hand_b_m), axis=1).mean())
+
+
 def score_frame(prediction, label):
     """prediction: {detected, box, rotation (Rodrigues rad), translation (m), hand (21x3 m)};
     label: a labels.json entry. Returns the frame's errors (None where not detected)."""
@@ -56,9 +65,8 @@ def score_frame(prediction, label):
         "iou": iou,
         "add_mm": add_mm(R_pred, t_pred, R_true, t_true),
         "rotation_deg": rotation_error_deg(R_pred, R_true),
-        "translation_mm": float(1000.0 * np.linalg.norm(t_pred - t_true)),
-        "hand_mm": float(1000.0 * np.linalg.norm(np.asarray(prediction["hand"]) - np.asarray(label["hand"]),
-                                                 axis=1).mean()),
+        "translation_mm": translation_mm(t_pred, t_true),
+        "hand_mm": hand_mm(prediction["hand"], label["hand"]),
     }
 
 
@@ -68,8 +76,8 @@ def pose_delta(a, b):
     R_a, R_b = rodrigues(a["rotation"]), rodrigues(b["rotation"])
     return {
         "rotation_rad": float(np.radians(rotation_error_deg(R_a, R_b))),
-        "translation_mm": float(1000.0 * np.linalg.norm(np.asarray(a["translation"]) - np.asarray(b["translation"]))),
-        "hand_mm": float(1000.0 * np.linalg.norm(np.asarray(a["hand"]) - np.asarray(b["hand"]), axis=1).mean()),
+        "translation_mm": translation_mm(a["translation"], b["translation"]),
+        "hand_mm": hand_mm(a["hand"], b["hand"]),
     }
 
 
