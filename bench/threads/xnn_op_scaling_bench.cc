@@ -1,9 +1,11 @@
 // How XNNPACK's own convolution operators scale from 1 thread to N, outside our runtime: one
 // operator of each of the network's main shapes (fp32, 256 input), warm, timed in alternated
 // batches on the caller's thread and on an N-thread pool. The ratio per shape is the floor our
-// frame's N/1 ratio sits on: a frame is ~95% these operators.
+// frame's N/1 ratio sits on: a frame is ~95% these operators. --cold evicts the caches before
+// every run (64 MB written on the pool, untimed), as in a frame, where each operator's weights
+// and input come from L3 or memory.
 //
-//   egp_xnn_op_scaling_bench [--threads N] [--rounds R]
+//   egp_xnn_op_scaling_bench [--threads N] [--rounds R] [--cold]
 #include <pthreadpool.h>
 #include <xnnpack.h>
 
@@ -43,23 +45,56 @@ double median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
-// Microseconds per run of `op` over `runs` runs.
-double time_runs(xnn_operator_t op, pthreadpool_t pool, int runs) {
-  const auto start = Clock::now();
-  for (int i = 0; i < runs; ++i) xnn_run_operator(op, pool);
-  return std::chrono::duration<double, std::micro>(Clock::now() - start).count() / runs;
+// Written between cold runs: larger than this machine's and the A75's last-level caches.
+constexpr size_t kEvictBytes = 64u << 20;
+constexpr size_t kEvictChunk = 1u << 20;
+
+struct Eviction {
+  std::vector<char> bytes = std::vector<char>(kEvictBytes);
+  pthreadpool_t pool = nullptr;  // on the pool, so its workers are still spinning when timing starts
+  static void chunk(void* self, size_t c) {
+    auto* e = static_cast<Eviction*>(self);
+    for (size_t i = c * kEvictChunk; i < (c + 1) * kEvictChunk; i += 64) ++e->bytes[i];
+  }
+  void run() { pthreadpool_parallelize_1d(pool, chunk, this, kEvictBytes / kEvictChunk, 0); }
+};
+
+// Microseconds per run of `op` over `runs` runs; with `evict`, each run alone after an eviction.
+double time_runs(xnn_operator_t op, pthreadpool_t pool, int runs, Eviction* evict = nullptr) {
+  if (!evict) {
+    const auto start = Clock::now();
+    for (int i = 0; i < runs; ++i) xnn_run_operator(op, pool);
+    return std::chrono::duration<double, std::micro>(Clock::now() - start).count() / runs;
+  }
+  double total = 0;
+  for (int i = 0; i < runs; ++i) {
+    evict->run();
+    const auto start = Clock::now();
+    xnn_run_operator(op, pool);
+    total += std::chrono::duration<double, std::micro>(Clock::now() - start).count();
+  }
+  return total / runs;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
   int threads = 2, rounds = 7;
-  for (int i = 1; i + 1 < argc; i += 2) {
-    if (!std::strcmp(argv[i], "--threads")) threads = std::atoi(argv[i + 1]);
-    if (!std::strcmp(argv[i], "--rounds")) rounds = std::atoi(argv[i + 1]);
+  bool cold = false, usage = false;
+  for (int i = 1; i < argc; ++i) {
+    const bool has_value = i + 1 < argc;
+    if (!std::strcmp(argv[i], "--cold")) {
+      cold = true;
+    } else if (!std::strcmp(argv[i], "--threads") && has_value) {
+      threads = std::atoi(argv[++i]);
+    } else if (!std::strcmp(argv[i], "--rounds") && has_value) {
+      rounds = std::atoi(argv[++i]);
+    } else {
+      usage = true;
+    }
   }
-  if (threads < 2 || rounds < 1) {
-    std::fprintf(stderr, "usage: egp_xnn_op_scaling_bench [--threads N >= 2] [--rounds R >= 1]\n");
+  if (usage || threads < 2 || rounds < 1) {
+    std::fprintf(stderr, "usage: egp_xnn_op_scaling_bench [--threads N >= 2] [--rounds R >= 1] [--cold]\n");
     return 2;
   }
   if (xnn_initialize(nullptr) != xnn_status_success) {
@@ -71,6 +106,9 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "cannot create a pool of %d threads\n", threads);
     return 1;
   }
+  Eviction eviction;
+  eviction.pool = pool;
+  Eviction* evict = cold ? &eviction : nullptr;
   const float inf = std::numeric_limits<float>::infinity();
   std::printf("%-20s %-22s %10s %10s %8s\n", "operator", "shape", "1T us", "NT us", "NT/1T");
   double total_one = 0, total_many = 0;
@@ -95,14 +133,14 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "creating the %s operator failed\n", s.where);
       return 1;
     }
-    // About 20 ms per batch, alternated, so both counts see the same load.
+    // About 20 ms of runs per batch (warm), alternated, so both counts see the same load.
     const double warm = time_runs(op, nullptr, 5);
-    const int runs = std::max(5, static_cast<int>(20000.0 / std::max(warm, 1.0)));
+    const int runs = cold ? 20 : std::max(5, static_cast<int>(20000.0 / std::max(warm, 1.0)));
     time_runs(op, pool, runs / 4 + 1);
     std::vector<double> one, many;
     for (int r = 0; r < rounds; ++r) {
-      one.push_back(time_runs(op, nullptr, runs));
-      many.push_back(time_runs(op, pool, runs));
+      one.push_back(time_runs(op, nullptr, runs, evict));
+      many.push_back(time_runs(op, pool, runs, evict));
     }
     xnn_delete_operator(op);
     const double o = median(one), m = median(many);
@@ -113,8 +151,8 @@ int main(int argc, char** argv) {
                   s.depthwise ? " dw" : "");
     std::printf("%-20s %-22s %10.1f %10.1f %8.3f\n", s.where, shape, o, m, m / o);
   }
-  std::printf("%-20s %-22s %10.1f %10.1f %8.3f  (threads %d, %d alternated rounds, medians)\n", "sum", "", total_one,
-              total_many, total_many / total_one, threads, rounds);
+  std::printf("%-20s %-22s %10.1f %10.1f %8.3f  (threads %d, %d alternated rounds, medians, %s caches)\n", "sum", "",
+              total_one, total_many, total_many / total_one, threads, rounds, cold ? "cold" : "warm");
   pthreadpool_destroy(pool);
   return 0;
 }

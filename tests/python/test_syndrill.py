@@ -182,8 +182,10 @@ class MetricsTest(unittest.TestCase):
         from tools.compare_pose_runs import compare
         _, label = scene.make_frame(5, "test", 1)
         R, t = pose(label)
-        a = {"detected": True, "rotation": rodrigues_vector(R).tolist(), "translation": t.tolist(), "hand": label["hand"]}
-        b = dict(a, rotation=rodrigues_vector(scene.axis_rotation(2, 0.5) @ R).tolist(),
+        a = {"detected": True, "rotation": rodrigues_vector(R).tolist(), "translation": t.tolist(), "hand": label["hand"],
+             "box": label["box"], "score": 0.9}
+        b = dict(a, box=[v + 3.0 for v in label["box"]],
+                 rotation=rodrigues_vector(scene.axis_rotation(2, 0.5) @ R).tolist(),
                  translation=(t + [0.0, 0.0, 0.002]).tolist(),
                  hand=(np.asarray(label["hand"]) + [0.0, 0.0005, 0.0]).tolist())
         d = metrics.pose_delta(a, b)
@@ -194,6 +196,9 @@ class MetricsTest(unittest.TestCase):
         self.assertEqual((r["frames"], r["both_detected"], r["one_detected"]), (3, 2, 1))
         self.assertAlmostEqual(r["translation_mm"]["max"], 2.0, places=9)
         self.assertAlmostEqual(r["translation_mm"]["median"], 1.0, places=9)
+        self.assertAlmostEqual(r["translation_mm"]["p90"], 1.8, places=9)
+        self.assertEqual([w["frame"] for w in r["worst"]], [0, 2])
+        self.assertAlmostEqual(r["worst"][0]["box_shift_px"], 3.0, places=9)
         with self.assertRaises(ValueError):
             compare([a], [a, b])
 
