@@ -10,7 +10,8 @@
 // output_convolution_f32.h; the previous shipped model was 3e-3..5.9e-3 off without that). The
 // BiFPN features feat1..feat5 carry the half rounding of every op before them: up to 2.2e-2
 // (feat5, a single 64-channel pixel at 128); fp16 storage between ops alone costs feat5 8.5e-3 in
-// PyTorch, so they get 3e-2.
+// PyTorch, so they keep the 2.5e-2 bound every output had before (measured 2.2e-2 at most; the
+// rendered frames and the emulated arithmetic are deterministic).
 #include <doctest/doctest.h>
 
 #include <algorithm>
@@ -29,7 +30,7 @@ namespace egp {
 namespace {
 
 constexpr double kHeadTolerance = 5e-3;
-constexpr double kFeatureTolerance = 3e-2;
+constexpr double kFeatureTolerance = 2.5e-2;
 
 std::unique_ptr<Session> make_session(const Model& model, Precision precision) {
   SessionOptions options;
