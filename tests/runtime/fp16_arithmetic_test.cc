@@ -5,7 +5,7 @@
 // of the data it was trained for (EGP_FP16_INPUTS: tools/syndrill/model_inputs.py writes them).
 // A trained network is the one whose accuracy matters: the seeded stand-ins of the parity corpus
 // lose 2e-2..5e-2 to fp16 weights alone (tools/fp16_rounding_floor.py).
-// The heads (what the pose is decoded from) must stay within 5e-3: measured 0.9e-3..3.6e-3 on
+// The heads (what the pose is decoded from) must stay within 5e-3: measured 1.0e-3..4.0e-3 on
 // these 4 frames since their last convolutions accumulate in fp32 (runtime/ops/
 // output_convolution_f32.h; the previous shipped model was 3e-3..5.9e-3 off without that). The
 // BiFPN features feat1..feat5 carry the half rounding of every op before them: up to 2.2e-2
