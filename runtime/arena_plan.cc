@@ -4,6 +4,8 @@
 #include <numeric>
 
 #include "runtime/memory_planner.h"
+#include "runtime/op_cost.h"
+#include "runtime/writer_aware_planner.h"
 
 namespace egp {
 namespace {
@@ -68,7 +70,7 @@ bool op_allows_in_place(const fb::Op& op, const fb::Model& graph) {
   }
 }
 
-ArenaPlan plan_arena(const fb::Model& g, const std::vector<int>& wanted_outputs) {
+ArenaPlan plan_arena(const fb::Model& g, const std::vector<int>& wanted_outputs, int threads, size_t element_bytes) {
   ArenaPlan plan;
   plan.op_enabled = mark_enabled_ops(g, wanted_outputs);
   const size_t n_tensors = g.tensors()->size();
@@ -144,7 +146,35 @@ ArenaPlan plan_arena(const fb::Model& g, const std::vector<int>& wanted_outputs)
     request_of[r] = static_cast<int>(requests.size());
     requests.push_back({static_cast<size_t>(root_bytes[r]) + kTensorSlackBytes, first[r], true_last[r]});
   }
-  const MemoryPlan mp = plan_memory(requests, kArenaAlignment);
+  MemoryPlan mp;
+  if (threads < 2) {
+    mp = plan_memory(requests, kArenaAlignment);
+  } else {
+    // Every op's writes: the threads of an op worth splitting (as Session runs it) write
+    // consecutive parts of each output, any other op writes on the caller's thread.
+    std::vector<BufferWrite> writes;
+    for (int i = 0; i < n_ops; ++i) {
+      if (!plan.op_enabled[static_cast<size_t>(i)]) continue;
+      const fb::Op* op = g.ops()->Get(static_cast<uint32_t>(i));
+      const bool split = worth_parallel(*op, g);
+      for (int32_t t : *op->outputs()) {
+        const int req = request_of[static_cast<size_t>(groups.root(t))];
+        if (req < 0) continue;
+        const fb::Tensor* x = g.tensors()->Get(static_cast<uint32_t>(t));
+        BufferWrite w;
+        w.request = static_cast<size_t>(req);
+        w.step = i;
+        w.offset = x->view_of() >= 0 ? static_cast<size_t>(x->view_offset()) * 4 : 0;
+        w.bytes = static_cast<size_t>(tensor_bytes(*x)) / 4 * element_bytes;
+        w.split = split;
+        writes.push_back(w);
+      }
+    }
+    mp = plan_memory_by_writer(requests, writes, threads, kArenaAlignment);
+    const MemoryPlan by_size = plan_memory(requests, kArenaAlignment);
+    plan.cross_thread_write_bytes = cross_thread_write_bytes(requests, writes, threads, mp);
+    plan.cross_thread_write_bytes_by_size = cross_thread_write_bytes(requests, writes, threads, by_size);
+  }
   plan.arena_bytes = mp.arena_bytes;
   plan.tensor_offset.assign(n_tensors, -1);
   for (uint32_t t = 0; t < n_tensors; ++t) {

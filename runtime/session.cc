@@ -115,8 +115,10 @@ Status Session::create(const Model& model, const SessionOptions& options, std::u
   // Operators take their pool at run time; creation needs none.
   pthreadpool_t creation_pool = s->pools_[0];
 
-  const ArenaPlan plan = plan_arena(g, wanted);
+  const ArenaPlan plan = plan_arena(g, wanted, s->threads_, precision == Precision::kFp16 ? 2 : 4);
   s->arena_bytes_ = plan.arena_bytes;
+  s->cross_thread_write_bytes_ = plan.cross_thread_write_bytes;
+  s->cross_thread_write_bytes_by_size_ = plan.cross_thread_write_bytes_by_size;
   // Faulted in now, at prepare, so the first run does not pay for it.
   s->arena_ = static_cast<float*>(allocate_pages(plan.arena_bytes, /*populate=*/true));
   if (!s->arena_ && plan.arena_bytes) return Status(StatusCode::kOutOfMemory, "cannot allocate the arena of " + std::to_string(plan.arena_bytes) + " bytes");

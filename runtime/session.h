@@ -96,6 +96,10 @@ class Session {
   int last_run_threads() const { return last_run_threads_; }
   // Per op type, summed over runs since create; empty unless SessionOptions::profile.
   std::vector<OpTiming> profile() const;
+  // Bytes a frame's threads write over bytes another thread wrote last, under the arena's plan
+  // (writer_aware_planner.h) and under the size-ordered plan it replaces; 0 on one thread.
+  size_t cross_thread_write_bytes() const { return cross_thread_write_bytes_; }
+  size_t cross_thread_write_bytes_by_size() const { return cross_thread_write_bytes_by_size_; }
   // Parallel regions (pool calls, each ending at a barrier) per frame, averaged over the runs
   // since create; 0 on one thread. Where a busy core stalls a multi-threaded frame.
   double parallel_regions_per_frame() const { return runs_ ? static_cast<double>(parallel_regions_) / static_cast<double>(runs_) : 0.0; }
@@ -111,6 +115,7 @@ class Session {
   std::array<pthreadpool_t, ThreadChoice::kMaxCandidates> pools_{};
   float* arena_ = nullptr;
   size_t arena_bytes_ = 0;
+  size_t cross_thread_write_bytes_ = 0, cross_thread_write_bytes_by_size_ = 0;
   void* scratch_ = nullptr;  // shared by the ops that ask for one (PreparedOp::scratch_bytes)
   size_t scratch_bytes_ = 0;
   size_t packed_weight_bytes_ = 0;

@@ -1,6 +1,6 @@
 egp_add_test_binary(egp_runtime_tests memory_planner_test.cc model_load_test.cc session_test.cc load_gate_test.cc thread_count_test.cc thread_choice_test.cc read_file_test.cc
                     half_weights_test.cc depthwise_multiplier_test.cc
-                    copy_op_test.cc global_average_pool_test.cc)
+                    copy_op_test.cc global_average_pool_test.cc writer_aware_planner_test.cc)
 target_link_libraries(egp_runtime_tests PRIVATE egp_runtime)
 
 # Its own binary: it replaces the global operator new to count allocations.
@@ -51,3 +51,7 @@ if(EGP_BUILD_CONVERTER)
   egp_network_parity(convert_equivalent_models_fp16 equivalent_exports_parity_fp16 converted_equivalents_fp16
                      ${EGP_EQUIVALENT_MODELS_DIR} "equiv_*.onnx" 18 PRECISION fp16 TOLERANCE 8e-2)
 endif()
+
+# The real network's 2-thread schedule and arena plan (op_schedule.h, writer_aware_planner.h).
+egp_add_test_binary(egp_thread_plan_tests NEEDS_REAL_MODEL thread_plan_test.cc)
+target_link_libraries(egp_thread_plan_tests PRIVATE egp_runtime)

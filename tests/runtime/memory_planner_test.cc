@@ -5,12 +5,11 @@
 #include <algorithm>
 
 #include "runtime/memory_planner.h"
+#include "tests/support/memory_plan_checks.h"
 #include "tests/support/test_random.h"
 
 namespace egp {
 namespace {
-
-bool overlap(size_t a, size_t an, size_t b, size_t bn) { return a < b + bn && b < a + an; }
 
 TEST_CASE("plan_memory reuses bytes of buffers whose lifetimes do not overlap") {
   // a chain: 0 -> 1 -> 2; buffer 0 dies before buffer 2 is born.
@@ -43,19 +42,8 @@ TEST_CASE("plan_memory never overlaps live buffers (randomized)") {
     }
     MemoryPlan p = plan_memory(r, 64);
     CHECK(p.arena_bytes <= total);
-    for (int i = 0; i < n; ++i) {
-      const size_t ui = static_cast<size_t>(i);
-      CHECK(p.offsets[ui] % 64 == 0);
-      CHECK(p.offsets[ui] + r[ui].bytes <= p.arena_bytes);
-      for (int j = i + 1; j < n; ++j) {
-        const size_t uj = static_cast<size_t>(j);
-        const bool live_together = r[ui].first_use <= r[uj].last_use && r[uj].first_use <= r[ui].last_use;
-        if (live_together && r[ui].bytes && r[uj].bytes) {
-          INFO("round " << round << " buffers " << i << " and " << j);
-          CHECK_FALSE(overlap(p.offsets[ui], r[ui].bytes, p.offsets[uj], r[uj].bytes));
-        }
-      }
-    }
+    INFO("round " << round);
+    test::check_plan_is_sound(r, p, 64);
   }
 }
 
