@@ -24,6 +24,7 @@ add_library(egp_runtime STATIC
   memory_planner.cc
   arena_plan.cc
   op_cost.cc
+  op_schedule.cc
   writer_aware_planner.cc
   page_memory.cc
   xnnpack_setup.cc

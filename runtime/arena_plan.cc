@@ -4,7 +4,7 @@
 #include <numeric>
 
 #include "runtime/memory_planner.h"
-#include "runtime/op_cost.h"
+#include "runtime/op_schedule.h"
 #include "runtime/writer_aware_planner.h"
 
 namespace egp {
@@ -73,8 +73,10 @@ bool op_allows_in_place(const fb::Op& op, const fb::Model& graph) {
 ArenaPlan plan_arena(const fb::Model& g, const std::vector<int>& wanted_outputs, int threads, size_t element_bytes) {
   ArenaPlan plan;
   plan.op_enabled = mark_enabled_ops(g, wanted_outputs);
+  plan.schedule = schedule_ops(g, plan.op_enabled, threads);
   const size_t n_tensors = g.tensors()->size();
   const int n_ops = static_cast<int>(g.ops()->size());
+  const int n_steps = static_cast<int>(plan.schedule.steps.size());
   constexpr int kUnused = -2;
 
   StorageGroups groups(n_tensors);
@@ -86,9 +88,11 @@ ArenaPlan plan_arena(const fb::Model& g, const std::vector<int>& wanted_outputs,
       pinned[static_cast<size_t>(base)] = pinned[t] = true;
     }
   }
-  // Lifetimes per storage root: [first write, last read]. Inputs live from before op 0, outputs
-  // until after the last op (the caller reads them). The input also lives to the end: run() runs
-  // on whatever input() holds, so a second run() must find the same input (bench does that).
+  // Lifetimes per storage root, in steps of the schedule: [first write, last read]; what the ops
+  // of a step of chains touch lives through the whole step. Inputs live from before the first
+  // step, outputs until after the last (the caller reads them). The input also lives to the end:
+  // run() runs on whatever input() holds, so a second run() must find the same input (bench
+  // does that).
   std::vector<int> first(n_tensors, kUnused), last(n_tensors, kUnused);
   auto touch = [&](int32_t t, int at) {
     const size_t r = static_cast<size_t>(groups.root(t));
@@ -104,25 +108,29 @@ ArenaPlan plan_arena(const fb::Model& g, const std::vector<int>& wanted_outputs,
   for (int i = 0; i < n_ops; ++i) {
     if (!plan.op_enabled[static_cast<size_t>(i)]) continue;
     const fb::Op* op = g.ops()->Get(static_cast<uint32_t>(i));
-    for (int32_t t : *op->inputs()) touch(t, i);
-    for (int32_t t : *op->outputs()) touch(t, i);
+    const int step = plan.schedule.step_of_op[static_cast<size_t>(i)];
+    for (int32_t t : *op->inputs()) touch(t, step);
+    for (int32_t t : *op->outputs()) touch(t, step);
   }
   // In place: an elementwise op may write over its first input when it is that input's last
   // reader, which is known only after the full scan above.
   std::vector<int> true_last = last;
-  for (int32_t t : *g.inputs()) true_last[static_cast<size_t>(groups.root(t))] = n_ops;
+  for (int32_t t : *g.inputs()) true_last[static_cast<size_t>(groups.root(t))] = n_steps;
   for (int32_t t : *g.outputs()) {
     const size_t r = static_cast<size_t>(groups.root(t));
-    true_last[r] = n_ops;
+    true_last[r] = n_steps;
   }
   for (int i = 0; i < n_ops; ++i) {
     if (!plan.op_enabled[static_cast<size_t>(i)]) continue;
     const fb::Op* op = g.ops()->Get(static_cast<uint32_t>(i));
     if (!op_allows_in_place(*op, g)) continue;
+    // In a step of chains, another thread may still read the input.
+    const int step = plan.schedule.step_of_op[static_cast<size_t>(i)];
+    if (plan.schedule.steps[static_cast<size_t>(step)].chain_count() > 0) continue;
     const int32_t in = op->inputs()->Get(0), out = op->outputs()->Get(0);
     const size_t rin = static_cast<size_t>(groups.root(in)), rout = static_cast<size_t>(groups.root(out));
     if (pinned[static_cast<size_t>(in)] || pinned[static_cast<size_t>(out)] || pinned[rin] || rin == rout) continue;
-    if (true_last[rin] != i) continue;  // someone reads the input after this op
+    if (true_last[rin] != step) continue;  // someone reads the input after this op
     // The other operand must not live in the same bytes (a + a in place is fine, but keep it simple).
     bool shares = false;
     for (uint32_t k = 1; k < op->inputs()->size(); ++k) shares = shares || groups.root(op->inputs()->Get(k)) == static_cast<int>(rin);
@@ -131,6 +139,38 @@ ArenaPlan plan_arena(const fb::Model& g, const std::vector<int>& wanted_outputs,
     first[rin] = std::min(first[rin], first[rout]);
     true_last[rin] = true_last[rout];
     ++plan.in_place_ops;
+  }
+
+  // Buffers that only the ops of one chain touch: that chain's, with their positions in it.
+  std::vector<int> chain_of_op(static_cast<size_t>(n_ops), -1), position(static_cast<size_t>(n_ops), 0);
+  int chain_id = 0;
+  for (const OpStep& step : plan.schedule.steps)
+    for (size_t k = 0; k < step.chain_count(); ++k, ++chain_id)
+      for (uint32_t j = step.chain_begin[k]; j < step.chain_begin[k + 1]; ++j) {
+        chain_of_op[step.ops[j]] = chain_id;
+        position[step.ops[j]] = static_cast<int>(j - step.chain_begin[k]);
+      }
+  constexpr int kUntouched = -2;
+  std::vector<int> root_chain(n_tensors, kUntouched), chain_first(n_tensors, 0), chain_last(n_tensors, 0);
+  for (int i = 0; i < n_ops; ++i) {
+    if (!plan.op_enabled[static_cast<size_t>(i)]) continue;
+    const fb::Op* op = g.ops()->Get(static_cast<uint32_t>(i));
+    auto note = [&](int32_t t) {
+      const size_t r = static_cast<size_t>(groups.root(t));
+      const int c = pinned[r] || pinned[static_cast<size_t>(t)] ? -1 : chain_of_op[static_cast<size_t>(i)];
+      const int at = position[static_cast<size_t>(i)];
+      if (root_chain[r] == kUntouched) {
+        root_chain[r] = c;
+        chain_first[r] = chain_last[r] = at;
+      } else if (root_chain[r] != c) {
+        root_chain[r] = -1;
+      } else {
+        chain_first[r] = std::min(chain_first[r], at);
+        chain_last[r] = std::max(chain_last[r], at);
+      }
+    };
+    for (int32_t t : *op->inputs()) note(t);
+    for (int32_t t : *op->outputs()) note(t);
   }
 
   // One request per storage root that anything touches.
@@ -144,29 +184,40 @@ ArenaPlan plan_arena(const fb::Model& g, const std::vector<int>& wanted_outputs,
   for (uint32_t r = 0; r < n_tensors; ++r) {
     if (groups.root(static_cast<int>(r)) != static_cast<int>(r) || first[r] == kUnused) continue;
     request_of[r] = static_cast<int>(requests.size());
-    requests.push_back({static_cast<size_t>(root_bytes[r]) + kTensorSlackBytes, first[r], true_last[r]});
+    BufferRequest q{static_cast<size_t>(root_bytes[r]) + kTensorSlackBytes, first[r], true_last[r]};
+    if (root_chain[r] >= 0) {
+      q.chain = root_chain[r];
+      q.chain_first = chain_first[r];
+      q.chain_last = chain_last[r];
+    }
+    requests.push_back(q);
   }
   MemoryPlan mp;
   if (threads < 2) {
     mp = plan_memory(requests, kArenaAlignment);
   } else {
-    // Every op's writes: the threads of an op worth splitting (as Session runs it) write
-    // consecutive parts of each output, any other op writes on the caller's thread.
+    // Every op's writes: a split op's threads write consecutive parts of each output, a chain's
+    // ops are written by the chain's thread, any other op by the caller's thread.
+    std::vector<int> writer(static_cast<size_t>(n_ops), 0);
+    for (const OpStep& step : plan.schedule.steps) {
+      if (step.split) writer[step.ops[0]] = kEveryThread;
+      for (size_t k = 0; k < step.chain_count(); ++k)
+        for (uint32_t j = step.chain_begin[k]; j < step.chain_begin[k + 1]; ++j) writer[step.ops[j]] = step.chain_thread[k];
+    }
     std::vector<BufferWrite> writes;
     for (int i = 0; i < n_ops; ++i) {
       if (!plan.op_enabled[static_cast<size_t>(i)]) continue;
       const fb::Op* op = g.ops()->Get(static_cast<uint32_t>(i));
-      const bool split = worth_parallel(*op, g);
       for (int32_t t : *op->outputs()) {
         const int req = request_of[static_cast<size_t>(groups.root(t))];
         if (req < 0) continue;
         const fb::Tensor* x = g.tensors()->Get(static_cast<uint32_t>(t));
         BufferWrite w;
         w.request = static_cast<size_t>(req);
-        w.step = i;
+        w.step = plan.schedule.step_of_op[static_cast<size_t>(i)];
         w.offset = x->view_of() >= 0 ? static_cast<size_t>(x->view_offset()) * 4 : 0;
         w.bytes = static_cast<size_t>(tensor_bytes(*x)) / 4 * element_bytes;
-        w.split = split;
+        w.thread = writer[static_cast<size_t>(i)];
         writes.push_back(w);
       }
     }

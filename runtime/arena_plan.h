@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "runtime/format/egp_generated.h"
+#include "runtime/op_schedule.h"
 
 namespace egp {
 
@@ -18,6 +19,7 @@ inline constexpr size_t kArenaAlignment = 64;
 
 struct ArenaPlan {
   std::vector<bool> op_enabled;        // ops that contribute to a requested output
+  OpSchedule schedule;                 // the order they run in (op_schedule.h)
   std::vector<int64_t> tensor_offset;  // byte offset in the arena, -1 when the tensor is never stored
   size_t arena_bytes = 0;
   size_t in_place_ops = 0;             // ops whose output reuses their input's bytes
@@ -31,8 +33,9 @@ struct ArenaPlan {
 bool op_allows_in_place(const fb::Op& op, const fb::Model& graph);
 
 // `wanted_outputs` holds indices into graph.outputs(); empty means every output. With `threads`
-// >= 2 the buffers are placed for a pool of that many (writer_aware_planner.h); `element_bytes`
-// is what the session stores per element (2 in an fp16 session: the first half of each buffer).
+// >= 2 the ops are scheduled (op_schedule.h) and the buffers placed (writer_aware_planner.h) for
+// a pool of that many; `element_bytes` is what the session stores per element (2 in an fp16
+// session: the first half of each buffer).
 ArenaPlan plan_arena(const fb::Model& graph, const std::vector<int>& wanted_outputs, int threads = 1,
                      size_t element_bytes = 4);
 

@@ -8,11 +8,14 @@ namespace {
 
 size_t round_up(size_t v, size_t alignment) { return (v + alignment - 1) & ~(alignment - 1); }
 
-bool overlaps_in_time(const BufferRequest& a, const BufferRequest& b) {
-  return a.first_use <= b.last_use && b.first_use <= a.last_use;
-}
-
 }  // namespace
+
+bool live_together(const BufferRequest& a, const BufferRequest& b) {
+  if (a.first_use > b.last_use || b.first_use > a.last_use) return false;
+  // One chain runs its ops in turn on one thread.
+  if (a.chain >= 0 && a.chain == b.chain) return a.chain_first <= b.chain_last && b.chain_first <= a.chain_last;
+  return true;
+}
 
 MemoryPlan plan_memory(const std::vector<BufferRequest>& requests, size_t alignment) {
   MemoryPlan plan;
@@ -35,7 +38,7 @@ MemoryPlan plan_memory(const std::vector<BufferRequest>& requests, size_t alignm
     if (bytes == 0) continue;
     busy.clear();
     for (size_t other : placed)
-      if (overlaps_in_time(requests[idx], requests[other]))
+      if (live_together(requests[idx], requests[other]))
         busy.push_back({plan.offsets[other], plan.offsets[other] + round_up(requests[other].bytes, alignment)});
     std::sort(busy.begin(), busy.end(), [](const Placed& a, const Placed& b) { return a.offset < b.offset; });
     // Best fit: the smallest gap that holds the buffer; otherwise after everything it overlaps.

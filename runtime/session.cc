@@ -10,7 +10,6 @@
 #include "runtime/arena_plan.h"
 #include "runtime/core_count.h"
 #include "runtime/half_boundary.h"
-#include "runtime/op_cost.h"
 #include "runtime/page_memory.h"
 #include "runtime/ops/op_factories.h"
 #include "runtime/ops/prepared_op.h"
@@ -142,16 +141,43 @@ Status Session::create(const Model& model, const SessionOptions& options, std::u
     EGP_RETURN_IF_ERROR(create_prepared_op(ctx, &op));
     s->ops_.push_back(std::move(op));
     s->op_type_.push_back(static_cast<int>(ctx.op->params_type()));
-    s->op_parallel_.push_back(worth_parallel(*ctx.op, g));
   }
+  std::vector<uint32_t> prepared_index(g.ops()->size(), 0);
+  for (uint32_t i = 0, k = 0; i < g.ops()->size(); ++i)
+    if (plan.op_enabled[i]) prepared_index[i] = k++;
+  s->steps_ = plan.schedule.steps;
+  for (OpStep& step : s->steps_) {
+    for (uint32_t& op : step.ops) op = prepared_index[op];
+    if (step.chain_count() == 0) continue;
+    s->chained_ops_ += step.ops.size();
+    s->chains_ += step.chain_count();
+    s->chain_status_.resize(std::max(s->chain_status_.size(), step.chain_count()));
+  }
+  // One scratch block for all ops, except that chains side by side each get their own part.
+  std::vector<size_t> scratch_offset(s->ops_.size(), 0);
   size_t scratch_bytes = 0;
-  for (const auto& op : s->ops_) scratch_bytes = std::max(scratch_bytes, op->scratch_bytes());
+  for (const OpStep& step : s->steps_) {
+    size_t used = 0;
+    const size_t chains = std::max<size_t>(1, step.chain_count());
+    for (size_t k = 0; k < chains; ++k) {
+      const uint32_t begin = step.chain_count() ? step.chain_begin[k] : 0;
+      const uint32_t end = step.chain_count() ? step.chain_begin[k + 1] : static_cast<uint32_t>(step.ops.size());
+      size_t part = 0;
+      for (uint32_t j = begin; j < end; ++j) {
+        scratch_offset[step.ops[j]] = used;
+        part = std::max(part, s->ops_[step.ops[j]]->scratch_bytes());
+      }
+      used += (part + kArenaAlignment - 1) / kArenaAlignment * kArenaAlignment;
+    }
+    scratch_bytes = std::max(scratch_bytes, used);
+  }
   if (scratch_bytes) {
     s->scratch_ = allocate_pages(scratch_bytes, /*populate=*/true);
     if (!s->scratch_) return Status(StatusCode::kOutOfMemory, "cannot allocate the ops' scratch of " + std::to_string(scratch_bytes) + " bytes");
     s->scratch_bytes_ = scratch_bytes;
-    for (const auto& op : s->ops_)
-      if (op->scratch_bytes()) EGP_RETURN_IF_ERROR(op->bind_scratch(s->scratch_, creation_pool));
+    for (size_t i = 0; i < s->ops_.size(); ++i)
+      if (s->ops_[i]->scratch_bytes())
+        EGP_RETURN_IF_ERROR(s->ops_[i]->bind_scratch(static_cast<char*>(s->scratch_) + scratch_offset[i], creation_pool));
   }
   s->packed_weight_bytes_ = xnnpack_memory_stats().live_bytes - xnn_bytes_before;
   s->op_ms_.assign(s->ops_.size(), 0.0);
@@ -187,11 +213,9 @@ Status Session::run() {
   const auto frame_start = std::chrono::steady_clock::now();
   const uint64_t regions_before = parallel_regions_started();
   if (half_boundary_) EGP_RETURN_IF_ERROR(half_boundary_->convert_input(pool));
-  for (size_t i = 0; i < ops_.size(); ++i) {
-    // One loop for both modes: reading the clock only when profiling costs a predictable branch.
-    const auto start = profile_ ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point();
-    EGP_RETURN_IF_ERROR(ops_[i]->run(op_parallel_[i] ? pool : nullptr));
-    if (profile_) op_ms_[i] += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  for (const OpStep& step : steps_) {
+    if (step.chain_count()) EGP_RETURN_IF_ERROR(run_chains(step, pool));
+    else EGP_RETURN_IF_ERROR(run_op(step.ops[0], step.split ? pool : nullptr));
   }
   if (half_boundary_) EGP_RETURN_IF_ERROR(half_boundary_->convert_outputs(pool));
   yield_pool_workers(pool);
@@ -200,6 +224,30 @@ Status Session::run() {
   if (runs_ > 1)
     thread_choice_.record(candidate, std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - frame_start).count());
   return Status();
+}
+
+Status Session::run_op(uint32_t op, pthreadpool_t pool) {
+  // One path for both modes: reading the clock only when profiling costs a predictable branch.
+  const auto start = profile_ ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point();
+  const Status status = ops_[op]->run(pool);
+  if (profile_) op_ms_[op] += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  return status;
+}
+
+Status Session::run_chains(const OpStep& step, pthreadpool_t pool) {
+  running_step_ = &step;
+  run_tasks(pool, step.chain_count(), &Session::run_chain, this);  // its start and end order the accesses
+  for (size_t k = 0; k < step.chain_count(); ++k) EGP_RETURN_IF_ERROR(chain_status_[k]);
+  return Status();
+}
+
+// One chain, whole, on whichever thread took it.
+void Session::run_chain(void* session, size_t chain) {
+  Session& s = *static_cast<Session*>(session);
+  const OpStep& step = *s.running_step_;
+  Status status;
+  for (uint32_t j = step.chain_begin[chain]; j < step.chain_begin[chain + 1] && status.ok(); ++j) status = s.run_op(step.ops[j], nullptr);
+  s.chain_status_[chain] = std::move(status);
 }
 
 int Session::find_output(const std::string& name) const {

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "runtime/model.h"
+#include "runtime/op_schedule.h"
 #include "runtime/precision.h"
 #include "runtime/status.h"
 #include "runtime/thread_choice.h"
@@ -100,12 +101,18 @@ class Session {
   // (writer_aware_planner.h) and under the size-ordered plan it replaces; 0 on one thread.
   size_t cross_thread_write_bytes() const { return cross_thread_write_bytes_; }
   size_t cross_thread_write_bytes_by_size() const { return cross_thread_write_bytes_by_size_; }
+  // The ops that run as chains side by side (op_schedule.h), and how many chains; 0 on one thread.
+  size_t chained_ops() const { return chained_ops_; }
+  size_t chains() const { return chains_; }
   // Parallel regions (pool calls, each ending at a barrier) per frame, averaged over the runs
   // since create; 0 on one thread. Where a busy core stalls a multi-threaded frame.
   double parallel_regions_per_frame() const { return runs_ ? static_cast<double>(parallel_regions_) / static_cast<double>(runs_) : 0.0; }
 
  private:
   Session() = default;
+  Status run_op(uint32_t op, pthreadpool_t pool);
+  Status run_chains(const OpStep& step, pthreadpool_t pool);
+  static void run_chain(void* session, size_t chain);
 
   const Model* model_ = nullptr;
   int threads_ = 1;
@@ -122,7 +129,12 @@ class Session {
   std::vector<std::unique_ptr<PreparedOp>> ops_;
   std::unique_ptr<HalfBoundary> half_boundary_;  // an fp16 session's fp32 input and outputs
   std::vector<int> op_type_;  // fb::OpParams of each prepared op
-  std::vector<bool> op_parallel_;  // false for ops too small to split
+  // The schedule's steps, with indices into ops_ instead of graph op indices.
+  std::vector<OpStep> steps_;
+  size_t chained_ops_ = 0, chains_ = 0;
+  // The step of chains being run, and each chain's result.
+  const OpStep* running_step_ = nullptr;
+  std::vector<Status> chain_status_;
   TensorView input_;
   std::vector<TensorView> outputs_;
   bool profile_ = false;

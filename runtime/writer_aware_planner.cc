@@ -70,8 +70,8 @@ class WriterMap {
 // The consecutive parts of a write, one per writing thread.
 template <typename Fn>
 void for_each_part(const BufferWrite& w, int threads, Fn&& fn) {
-  if (!w.split) {
-    fn(w.offset, w.offset + w.bytes, 0);
+  if (w.thread != kEveryThread) {
+    fn(w.offset, w.offset + w.bytes, w.thread);
     return;
   }
   const size_t n = static_cast<size_t>(threads);
@@ -154,7 +154,7 @@ class TimeOrderedPlacer {
   MemoryPlan place(const Timeline& t, const std::vector<BufferWrite>& writes, int threads, WriterMap owners) {
     MemoryPlan plan;
     plan.offsets.assign(requests_.size(), 0);
-    std::vector<size_t> live;
+    std::vector<size_t> live;  // placed, and not dead before this step
     for (size_t s = 0; s < t.born.size(); ++s) {
       const int step = t.first_step + static_cast<int>(s);
       live.erase(std::remove_if(live.begin(), live.end(), [&](size_t r) { return requests_[r].last_use < step; }), live.end());
@@ -191,7 +191,9 @@ class TimeOrderedPlacer {
   size_t best_offset(size_t r, size_t bytes, const std::vector<size_t>& live, const MemoryPlan& plan,
                      const WriterMap& owners) {
     busy_.clear();
-    for (size_t o : live) busy_.push_back({plan.offsets[o], plan.offsets[o] + round_up(requests_[o].bytes, alignment_)});
+    for (size_t o : live)
+      if (live_together(requests_[r], requests_[o]))
+        busy_.push_back({plan.offsets[o], plan.offsets[o] + round_up(requests_[o].bytes, alignment_)});
     std::sort(busy_.begin(), busy_.end());
     std::vector<size_t> edges{0, bytes};
     for (const PatternRun& p : patterns_[r]) {

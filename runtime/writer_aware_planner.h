@@ -25,14 +25,16 @@ namespace egp {
 inline constexpr double kArenaGrowthCost = 0.25;
 
 // One op's write into a buffer: `bytes` at `offset` into request `request`, at step `step` (the
-// requests' first_use/last_use scale), either by every thread in equal consecutive parts or by
-// the caller's thread (thread 0) alone.
+// requests' first_use/last_use scale), by thread `thread` alone or, with kEveryThread, by every
+// thread in equal consecutive parts (thread k the k-th). The caller's thread is thread 0.
+inline constexpr int kEveryThread = -1;
+
 struct BufferWrite {
   size_t request = 0;
   int step = 0;
   size_t offset = 0;
   size_t bytes = 0;
-  bool split = false;
+  int thread = kEveryThread;
 };
 
 // `threads` >= 2. Lifetimes as in plan_memory: overlapping ones never share bytes.

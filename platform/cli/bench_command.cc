@@ -121,6 +121,7 @@ void print_text(const std::string& path, const BenchResult& r, const Session& s,
   double total = 0;
   for (const auto& t : p) total += t.total_ms;
   std::printf("parallel regions per frame: %.1f (each ends at a barrier; 0 on one thread)\n", s.parallel_regions_per_frame());
+  std::printf("chains side by side: %zu ops in %zu chains\n", s.chained_ops(), s.chains());
   std::printf("writes over another thread's bytes (planned): %.2f MB per frame, %.2f MB under the size-ordered plan\n",
               s.cross_thread_write_bytes() / 1e6, s.cross_thread_write_bytes_by_size() / 1e6);
   std::printf("%-20s %10s %8s %7s\n", "op type", "ms/run", "calls", "share");
@@ -148,8 +149,8 @@ void print_json(const BenchResult& r, const Session& s, bool profile) {
   std::vector<OpTiming> p = s.profile();
   if (profile && !p.empty()) {
     std::printf(", \"parallel_regions_per_frame\": %.2f", s.parallel_regions_per_frame());
-    std::printf(", \"cross_thread_write_bytes\": %zu, \"cross_thread_write_bytes_by_size\": %zu", s.cross_thread_write_bytes(),
-                s.cross_thread_write_bytes_by_size());
+    std::printf(", \"chained_ops\": %zu, \"chains\": %zu, \"cross_thread_write_bytes\": %zu, \"cross_thread_write_bytes_by_size\": %zu",
+                s.chained_ops(), s.chains(), s.cross_thread_write_bytes(), s.cross_thread_write_bytes_by_size());
     std::printf(", \"profile_ms_per_run\": {");
     for (size_t i = 0; i < p.size(); ++i) std::printf("%s\"%s\": %.4f", i ? ", " : "", p[i].type.c_str(), p[i].total_ms / (r.runs + 1));
     std::printf("}");
@@ -175,8 +176,8 @@ const CommandSpec kBenchSpec = {
     "  --precision P     auto (default: fp16 where the CPU has FP16 arithmetic and the weights are\n"
     "                    fp16), fp32 or fp16 (fails on a CPU without FP16 arithmetic)\n"
     "  --json            one JSON object instead of text\n"
-    "  --profile         time per op type, parallel regions per frame, and the bytes the arena\n"
-    "                    plan has threads write over another thread's\n\n"
+    "  --profile         time per op type, parallel regions per frame, the ops run as chains side\n"
+    "                    by side, and the bytes the arena plan has threads write over another's\n\n"
     "Exit codes: 0 ok, 1 error (the message names the file or value), 2 wrong command line.\n",
     {"threads", "runs", "busy-threads", "precision"},
     {"json", "profile", "fixed-threads", "alternate"}};

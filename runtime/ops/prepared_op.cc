@@ -23,6 +23,11 @@ void parallel_for(pthreadpool_t pool, size_t range, size_t tile, pthreadpool_tas
   pthreadpool_parallelize_1d_tile_1d(pool, fn, context, range, tile, kPoolFlags);
 }
 
+void run_tasks(pthreadpool_t pool, size_t count, pthreadpool_task_1d_t fn, void* context) {
+  if (pool && count > 1 && pthreadpool_get_threads_count(pool) > 1) ++regions_started;
+  pthreadpool_parallelize_1d(pool, fn, context, count, kPoolFlags);
+}
+
 Status run_xnn_operator(xnn_operator_t op, pthreadpool_t pool) {
   if (pool) ++regions_started;
   if (xnn_run_operator(op, pool) != xnn_status_success) return internal_error("xnn_run_operator failed");

@@ -23,8 +23,9 @@ class PreparedOp {
  public:
   virtual ~PreparedOp() = default;
   virtual Status run(pthreadpool_t threadpool) = 0;
-  // Working memory the op needs only while it runs: the session gives every such op the same
-  // block, as large as the largest request, through bind_scratch() after all ops are created.
+  // Working memory the op needs only while it runs: the session gives such ops one shared block
+  // (chains that run side by side their own parts of it) through bind_scratch() after all ops
+  // are created.
   virtual size_t scratch_bytes() const { return 0; }
   virtual Status bind_scratch(void* /*scratch*/, pthreadpool_t /*threadpool*/) { return Status(); }
 };
@@ -66,6 +67,9 @@ void yield_pool_workers(pthreadpool_t pool);
 
 // Runs fn(context, begin, count) over [0, range) in tiles on the pool.
 void parallel_for(pthreadpool_t pool, size_t range, size_t tile, pthreadpool_task_1d_tile_1d_t fn, void* context);
+// Runs fn(context, i) for i in [0, count), each on one thread of the pool (pthreadpool's shares
+// and stealing), or all on the caller without a pool.
+void run_tasks(pthreadpool_t pool, size_t count, pthreadpool_task_1d_t fn, void* context);
 // Runs a set-up XNNPACK operator on the pool (one parallel region at this XNNPACK commit).
 Status run_xnn_operator(xnn_operator_t op, pthreadpool_t pool);
 // Parallel regions (pool calls, each ending at a barrier) started on the calling thread so far:

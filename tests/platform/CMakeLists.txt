@@ -201,6 +201,11 @@ if(NOT CMAKE_CROSSCOMPILING AND CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|a
             --precision fp16
     MATCH "precision fp16: this CPU has no FP16 arithmetic")
 endif()
+# With 2 threads the profile also says which ops run as chains and what the arena plan writes over
+# another thread's bytes.
+egp_add_cli_test(NAME cli_bench_profile_threads EXIT 0 FIXTURES platform_inputs
+  COMMAND bench ${I}/pose_test_graph.egp --threads 2 --fixed-threads --runs 2 --profile
+  MATCH "chains side by side: [0-9]+ ops in [0-9]+ chains.writes over another thread's bytes \\(planned\\): [0-9.]+ MB per frame, [0-9.]+ MB under the size-ordered plan")
 egp_add_cli_test(NAME cli_bench_json_profile EXIT 0 FIXTURES platform_inputs
   COMMAND bench ${I}/pose_test_graph.egp --runs 2 --json --profile
   MATCH "\"profile_ms_per_run\": {\"[A-Za-z0-9]+\": (0\\.0*[1-9]|[1-9])")

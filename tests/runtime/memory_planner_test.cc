@@ -28,6 +28,25 @@ TEST_CASE("plan_memory fills the smallest gap that fits") {
   CHECK(p.arena_bytes == 4096 * 2 + 1024);
 }
 
+TEST_CASE("buffers of one chain share bytes by their times in it, buffers of two chains never") {
+  auto chained = [](int chain, int first, int last) {
+    BufferRequest b{1000, 5, 5};
+    b.chain = chain;
+    b.chain_first = first;
+    b.chain_last = last;
+    return b;
+  };
+  const BufferRequest a = chained(0, 0, 1), b = chained(0, 2, 3), c = chained(1, 2, 3), shared{1000, 5, 5};
+  CHECK_FALSE(live_together(a, b));
+  CHECK(live_together(a, chained(0, 1, 2)));
+  CHECK(live_together(a, c));       // another chain, run at the same time on another thread
+  CHECK(live_together(a, shared));  // read by several chains
+  CHECK_FALSE(live_together(a, BufferRequest{1000, 6, 7}));  // a later step
+  const MemoryPlan p = plan_memory({a, b, c}, 64);
+  CHECK(p.offsets[0] == p.offsets[1]);
+  CHECK(p.arena_bytes == 2 * 1024);
+}
+
 TEST_CASE("plan_memory never overlaps live buffers (randomized)") {
   auto rng = test::make_rng(11);
   for (int round = 0; round < 200; ++round) {
@@ -38,6 +57,12 @@ TEST_CASE("plan_memory never overlaps live buffers (randomized)") {
       b.bytes = static_cast<size_t>(test::random_int(rng, 0, 5000));
       b.first_use = test::random_int(rng, -1, 40);
       b.last_use = b.first_use + test::random_int(rng, 0, 10);
+      if (test::random_int(rng, 0, 3) == 0) {  // private to one of three chains of step 20
+        b.first_use = b.last_use = 20;
+        b.chain = test::random_int(rng, 0, 2);
+        b.chain_first = test::random_int(rng, 0, 8);
+        b.chain_last = b.chain_first + test::random_int(rng, 0, 4);
+      }
       total += (b.bytes + 63) / 64 * 64;
     }
     MemoryPlan p = plan_memory(r, 64);

@@ -1,6 +1,6 @@
-// The network's arena for 2 threads (the real model): the writer-aware plan writes at most half
-// the bytes over another thread's that the size-ordered one does, and a frame gives the same
-// bits on 2 threads as on 1.
+// The network's plan for 2 threads (the real model): the heads run as chains side by side, the
+// writer-aware arena writes at most half the bytes over another thread's that the size-ordered
+// one does, and a frame gives the same bits on 2 threads as on 1.
 #include <doctest/doctest.h>
 
 #include <algorithm>
@@ -34,6 +34,30 @@ TEST_CASE("thread plan: the network's 2-thread arena halves the bytes written ov
   CHECK(two.cross_thread_write_bytes_by_size > 0);
   CHECK(two.cross_thread_write_bytes * 2 <= two.cross_thread_write_bytes_by_size);
   CHECK(two.arena_bytes <= 2 * one.arena_bytes + (1u << 20));
+}
+
+TEST_CASE("thread plan: at 2 threads the network's heads run as chains side by side, at 1 in graph order") {
+  const auto model = load_real_model();
+  const fb::Model& g = model->graph();
+  for (const OpStep& step : plan_arena(g, {}, 1).schedule.steps) CHECK(step.chain_count() == 0);
+  const OpSchedule s = plan_arena(g, {}, 2).schedule;
+  const OpStep* tail = nullptr;
+  for (const OpStep& step : s.steps)
+    if (step.chain_count()) {
+      CHECK(tail == nullptr);  // one tail
+      tail = &step;
+    }
+  REQUIRE(tail != nullptr);
+  CHECK(tail == &s.steps.back());
+  CHECK(tail->chain_count() >= 8);
+  // Every head has ops in it, and the 32x32 level of each is a chain of its own.
+  for (const char* head : {"/regressor/", "/classifier/", "/rotation_net/", "/translation_net/", "/hand_net/"}) {
+    size_t ops = 0;
+    for (uint32_t op : tail->ops) ops += g.ops()->Get(op)->name()->str().rfind(head, 0) == 0;
+    INFO(head);
+    CHECK(ops >= 8);
+  }
+  MESSAGE(tail->chain_count() << " chains, " << tail->ops.size() << " ops of " << g.ops()->size());
 }
 
 TEST_CASE("thread plan: a frame of the network gives the same bits on 2 threads as on 1") {

@@ -17,7 +17,7 @@ BufferWrite whole(size_t request, int step, size_t bytes, bool split) {
   w.request = request;
   w.step = step;
   w.bytes = bytes;
-  w.split = split;
+  w.thread = split ? kEveryThread : 0;
   return w;
 }
 
@@ -83,12 +83,19 @@ TEST_CASE("plan_memory_by_writer never overlaps live buffers (randomized)") {
       b.bytes = static_cast<size_t>(test::random_int(rng, 0, 5000));
       b.first_use = test::random_int(rng, -1, 40);
       b.last_use = b.first_use + test::random_int(rng, 0, 10);
+      if (test::random_int(rng, 0, 3) == 0) {  // private to one of three chains of step 20
+        b.first_use = b.last_use = 20;
+        b.chain = test::random_int(rng, 0, 2);
+        b.chain_first = test::random_int(rng, 0, 8);
+        b.chain_last = b.chain_first + test::random_int(rng, 0, 4);
+      }
       total += (b.bytes + 63) / 64 * 64;
-      // One to three writes into it while it lives, some of them into a part (a view).
+      // One to four writes into it while it lives, some of them into a part (a view).
       for (int k = test::random_int(rng, 1, 4); k > 0; --k) {
         BufferWrite x = whole(i, test::random_int(rng, b.first_use, b.last_use + 1), 0, test::random_int(rng, 0, 2) == 1);
-        x.offset = static_cast<size_t>(test::random_int(rng, 0, static_cast<int>(b.bytes / 2) + 1));
-        x.bytes = static_cast<size_t>(test::random_int(rng, 0, static_cast<int>(b.bytes - x.offset) + 1));
+        if (b.chain >= 0) x.thread = b.chain % threads;  // a chain's ops write on its thread
+        x.offset = static_cast<size_t>(test::random_int(rng, 0, static_cast<int>(b.bytes / 2)));
+        x.bytes = static_cast<size_t>(test::random_int(rng, 0, static_cast<int>(b.bytes - x.offset)));
         w.push_back(x);
       }
     }

@@ -24,8 +24,18 @@ SessionRun run_fixed_threads(const std::vector<uint8_t>& file, int threads, Prec
     st = session->run(input.data(), input.size());
     REQUIRE_MESSAGE(st.ok(), st.to_string());
   }
-  const TensorView& out = session->output(0);
-  return {std::vector<float>(out.data, out.data + out.elements), session->threads(), session->parallel_regions_per_frame()};
+  SessionRun r;
+  for (size_t o = 0; o < session->output_count(); ++o) {
+    const TensorView& out = session->output(o);
+    r.outputs.emplace_back(out.data, out.data + out.elements);
+    r.names.push_back(out.name);
+  }
+  r.output = r.outputs.at(0);
+  r.threads = session->threads();
+  r.regions = session->parallel_regions_per_frame();
+  r.chains = session->chains();
+  r.chained_ops = session->chained_ops();
+  return r;
 }
 
 }  // namespace egp::test
