@@ -10,4 +10,21 @@ export WINEDEBUG=${WINEDEBUG:--all}
 export WINEDLLOVERRIDES=${WINEDLLOVERRIDES:-mscoree,mshtml=}
 wine=/usr/lib/wine/wine64
 [ -x "$wine" ] || { echo "wine_run: $wine is missing; run tools/setup_windows.sh" >&2; exit 1; }
-exec "$wine" "$@"
+# Once in a full suite (1 of ~220 entries, 19:48 UTC 2026-12-16) a program failed in 0.02 s
+# without printing a byte, and passed on every rerun: wine did not start it. Every program run
+# here prints something (the doctest binaries their seed first), so a failure with no output at
+# all is started once more; a failure that says anything is reported as it is.
+out=$(mktemp)
+err=$(mktemp)
+trap 'rm -f "$out" "$err"' EXIT
+for attempt in 1 2; do
+  status=0
+  "$wine" "$@" >"$out" 2>"$err" || status=$?
+  if [ "$status" -ne 0 ] && [ ! -s "$out" ] && [ ! -s "$err" ] && [ "$attempt" = 1 ]; then
+    echo "wine_run: $1 exited with $status without any output (wine did not start it); starting it once more" >&2
+    continue
+  fi
+  cat "$out"
+  cat "$err" >&2
+  exit "$status"
+done
