@@ -145,8 +145,9 @@ class OursPeer:
     def turn(self, count):
         if self.row.unavailable:
             return
+        # The peers' input: bench's own default (uniform noise) runs ~5 % slower than this image.
         out, error = self._call(["bench", str(self.egp), "--threads", str(self.threads), "--runs", str(count),
-                                 "--json"])
+                                 "--input", str(self.input), "--json"])
         if error:
             self.row.unavailable = f"bench {error}"
             return

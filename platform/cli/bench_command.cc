@@ -15,6 +15,7 @@
 #include "kernels/kernel_table.h"
 #include "platform/cli/cli_args.h"
 #include "platform/cli/commands.h"
+#include "platform/cli/network_input.h"
 #include "platform/process_stats.h"
 #include "runtime/session.h"
 
@@ -162,8 +163,8 @@ void print_json(const BenchResult& r, const Session& s, bool profile) {
 
 const CommandSpec kBenchSpec = {
     "bench", "egopose bench MODEL.egp [--threads N] [--fixed-threads | --alternate] [--busy-threads K] [--runs R]\n"
-    "                     [--precision P] [--json] [--profile]",
-    "Loads and prepares the model, runs it on a fixed image-like input and prints load, prepare,\n"
+    "                     [--input X.npy] [--precision P] [--json] [--profile]",
+    "Loads and prepares the model, runs it on a fixed input and prints load, prepare,\n"
     "first-run, minimum and median latency, the arena and peak RSS, and the kernel ISA in use\n"
     "(EGP_FORCE_ISA=scalar|avx2|avx512|neon overrides it).\n\n"
     "  --threads N       0 (default): one per available core; more than the cores are capped.\n"
@@ -173,13 +174,15 @@ const CommandSpec kBenchSpec = {
     "                    through the same load: medians of each and their ratio\n"
     "  --busy-threads K  K threads spin while the runs are timed, as an app's render thread would\n"
     "  --runs R          timed runs after the first (default 20)\n"
+    "  --input X.npy     the input, as for egopose run (NCHW or NHWC); default: uniform noise in\n"
+    "                    the normalised range of a frame (about 8 % slower here than a real image)\n"
     "  --precision P     auto (default: fp16 where the CPU has FP16 arithmetic and the weights are\n"
     "                    fp16), fp32 or fp16 (fails on a CPU without FP16 arithmetic)\n"
     "  --json            one JSON object instead of text\n"
     "  --profile         time per op type, parallel regions per frame, the ops run as chains side\n"
     "                    by side, and the bytes the arena plan has threads write over another's\n\n"
     "Exit codes: 0 ok, 1 error (the message names the file or value), 2 wrong command line.\n",
-    {"threads", "runs", "busy-threads", "precision"},
+    {"threads", "runs", "busy-threads", "precision", "input"},
     {"json", "profile", "fixed-threads", "alternate"}};
 
 int bench_command(int argc, char** argv) {
@@ -216,11 +219,15 @@ int bench_command(int argc, char** argv) {
   if (r.alternate && r.threads < 2)
     return report_failure("bench", ("--alternate needs at least 2 threads; the session has " + std::to_string(r.threads)).c_str());
 
-  // A fixed, image-like input: values in the normalized range of a real frame.
-  std::mt19937 rng(1234);
-  std::uniform_real_distribution<float> dist(-2.0f, 2.5f);
   const TensorView& in = session->input();
-  for (size_t i = 0; i < in.elements; ++i) in.data[i] = dist(rng);
+  if (args.has("input")) {
+    st = load_input(args.get("input"), in);
+    if (!st.ok()) return report_failure("bench", st.to_string().c_str());
+  } else {  // uniform noise in the normalized range of a real frame
+    std::mt19937 rng(1234);
+    std::uniform_real_distribution<float> dist(-2.0f, 2.5f);
+    for (size_t i = 0; i < in.elements; ++i) in.data[i] = dist(rng);
+  }
 
   t = Clock::now();
   st = session->run();

@@ -17,7 +17,7 @@ void print_usage() {
       "  run MODEL.egp --input X.npy --output-dir D [--threads N] [--precision P]\n"
       "                                               write D/<output>.npy for every output;\n"
       "                                               X must be finite (NaN/Inf is an error)\n"
-      "  bench MODEL.egp [--threads N] [--runs R] [--precision P] [--json] [--profile]\n"
+      "  bench MODEL.egp [--threads N] [--runs R] [--input X.npy] [--precision P] [--json] [--profile]\n"
       "                                               load/prepare/latency/peak RSS\n"
       "  estimate MODEL.egp --frame FILE --format nv12|i420|bgra|bgr|rgb --width W --height H\n"
       "           [--stride S] [--camera FILE] [--original] [--crop N] [--json] [--threads N] [--precision P]\n"

@@ -1,43 +1,18 @@
 // egopose run MODEL.egp --input X.npy --output-dir D [--threads N]
 // The input must be finite: NaN or Inf anywhere in it is an error (exit 1), not propagated.
-#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <vector>
 
 #include "platform/cli/cli_args.h"
 #include "platform/cli/commands.h"
+#include "platform/cli/network_input.h"
 #include "platform/npy_file.h"
 #include "platform/tensor_layout.h"
 #include "runtime/session.h"
 
 namespace egp::cli {
 namespace {
-
-// Accepts the exported NCHW input (1,3,H,W) or an NHWC one (1,H,W,3) and fills the session input.
-Status load_input(const std::string& path, const TensorView& input) {
-  NpyArray a;
-  EGP_RETURN_IF_ERROR(read_npy(path, &a));
-  // Rejected, not propagated: a camera frame is never NaN or Inf, so such an input is a mistake
-  // upstream, and outputs computed from it would only hide that.
-  for (size_t i = 0; i < a.data.size(); ++i)
-    if (!std::isfinite(a.data[i]))
-      return invalid_argument(path + ": element " + std::to_string(i) + " is " + std::to_string(a.data[i]) +
-                              "; egopose run takes finite inputs only (NaN and Inf are rejected)");
-  const auto& s = input.shape;  // [1,H,W,C]
-  if (a.shape == std::vector<int64_t>{1, s[3], s[1], s[2]}) {
-    nchw_to_nhwc(a.data.data(), static_cast<size_t>(s[3]), static_cast<size_t>(s[1]), static_cast<size_t>(s[2]), input.data);
-    return Status();
-  }
-  if (a.shape == s) {
-    std::copy(a.data.begin(), a.data.end(), input.data);
-    return Status();
-  }
-  std::string got;
-  for (int64_t d : a.shape) got += std::to_string(d) + " ";
-  return invalid_argument(path + ": shape (" + got + ") is neither the model's NCHW (1," + std::to_string(s[3]) + "," +
-                          std::to_string(s[1]) + "," + std::to_string(s[2]) + ") nor its NHWC form");
-}
 
 // Writes an output in its ONNX shape: NHWC activations go back to NCHW.
 Status save_output(const std::string& dir, const TensorView& v) {

@@ -201,6 +201,13 @@ if(NOT CMAKE_CROSSCOMPILING AND CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|a
             --precision fp16
     MATCH "precision fp16: this CPU has no FP16 arithmetic")
 endif()
+# --input times the network on a given tensor (the peers' input, run_peers.py), checked as run checks it.
+egp_add_cli_test(NAME cli_bench_input EXIT 0 FIXTURES real_model
+  COMMAND bench ${EGP_REAL_MODEL} --runs 2 --input ${EGP_MODELS_DIR}/egopose_op9_256.input.npy
+  MATCH "median [0-9.]+ ms  min [0-9.]+ ms  over 2 runs")
+egp_add_cli_test(NAME cli_bench_input_nan EXIT 1 FIXTURES platform_inputs bad_inputs
+  COMMAND bench ${I}/pose_test_graph.egp --runs 2 --input ${B}/all_nan.npy
+  MATCH "egopose bench: .*all_nan.npy: element 0 is -?nan. egopose takes finite inputs only")
 # With 2 threads the profile also says which ops run as chains and what the arena plan writes over
 # another thread's bytes.
 egp_add_cli_test(NAME cli_bench_profile_threads EXIT 0 FIXTURES platform_inputs
