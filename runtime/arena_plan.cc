@@ -215,7 +215,7 @@ ArenaPlan plan_arena(const fb::Model& g, const std::vector<int>& wanted_outputs,
         BufferWrite w;
         w.request = static_cast<size_t>(req);
         w.step = plan.schedule.step_of_op[static_cast<size_t>(i)];
-        w.offset = x->view_of() >= 0 ? static_cast<size_t>(x->view_offset()) * 4 : 0;
+        w.offset = x->view_of() >= 0 ? static_cast<size_t>(x->view_offset()) * element_bytes : 0;
         w.bytes = static_cast<size_t>(tensor_bytes(*x)) / 4 * element_bytes;
         w.thread = writer[static_cast<size_t>(i)];
         writes.push_back(w);
