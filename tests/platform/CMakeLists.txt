@@ -202,9 +202,10 @@ if(NOT CMAKE_CROSSCOMPILING AND CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|a
     MATCH "precision fp16: this CPU has no FP16 arithmetic")
 endif()
 # --input times the network on a given tensor (the peers' input, run_peers.py), checked as run checks it.
-egp_add_cli_test(NAME cli_bench_input EXIT 0 FIXTURES real_model
-  COMMAND bench ${EGP_REAL_MODEL} --runs 2 --input ${EGP_MODELS_DIR}/egopose_op9_256.input.npy
-  MATCH "median [0-9.]+ ms  min [0-9.]+ ms  over 2 runs")
+# (Three frames of the network: ~10 s under qemu.)
+egp_add_cli_test(NAME cli_bench_input EXIT 0 SECONDS 120 FIXTURES real_model
+  COMMAND bench ${EGP_REAL_MODEL} --runs 1 --input ${EGP_MODELS_DIR}/egopose_op9_256.input.npy
+  MATCH "median [0-9.]+ ms  min [0-9.]+ ms  over 1 runs")
 egp_add_cli_test(NAME cli_bench_input_nan EXIT 1 FIXTURES platform_inputs bad_inputs
   COMMAND bench ${I}/pose_test_graph.egp --runs 2 --input ${B}/all_nan.npy
   MATCH "egopose bench: .*all_nan.npy: element 0 is -?nan. egopose takes finite inputs only")
