@@ -70,7 +70,8 @@ bool op_allows_in_place(const fb::Op& op, const fb::Model& graph) {
   }
 }
 
-ArenaPlan plan_arena(const fb::Model& g, const std::vector<int>& wanted_outputs, int threads, size_t element_bytes) {
+ArenaPlan plan_arena(const fb::Model& g, const std::vector<int>& wanted_outputs, const ArenaPlanOptions& options) {
+  const int threads = options.threads;
   ArenaPlan plan;
   plan.op_enabled = mark_enabled_ops(g, wanted_outputs);
   plan.schedule = schedule_ops(g, plan.op_enabled, threads);
@@ -141,15 +142,22 @@ ArenaPlan plan_arena(const fb::Model& g, const std::vector<int>& wanted_outputs,
     ++plan.in_place_ops;
   }
 
-  // Buffers that only the ops of one chain touch: that chain's, with their positions in it.
+  // Per op: its chain (-1 outside chains), its position in it, and the thread that writes its
+  // outputs (a split op's threads write consecutive parts, a chain's ops its thread, any other op
+  // the caller's thread).
   std::vector<int> chain_of_op(static_cast<size_t>(n_ops), -1), position(static_cast<size_t>(n_ops), 0);
+  std::vector<int> writer(static_cast<size_t>(n_ops), 0);
   int chain_id = 0;
-  for (const OpStep& step : plan.schedule.steps)
+  for (const OpStep& step : plan.schedule.steps) {
+    if (step.split) writer[step.ops[0]] = kEveryThread;
     for (size_t k = 0; k < step.chain_count(); ++k, ++chain_id)
       for (uint32_t j = step.chain_begin[k]; j < step.chain_begin[k + 1]; ++j) {
         chain_of_op[step.ops[j]] = chain_id;
         position[step.ops[j]] = static_cast<int>(j - step.chain_begin[k]);
+        writer[step.ops[j]] = step.chain_thread[k];
       }
+  }
+  // Buffers that only the ops of one chain touch: that chain's, with their positions in it.
   constexpr int kUntouched = -2;
   std::vector<int> root_chain(n_tensors, kUntouched), chain_first(n_tensors, 0), chain_last(n_tensors, 0);
   for (int i = 0; i < n_ops; ++i) {
@@ -196,14 +204,6 @@ ArenaPlan plan_arena(const fb::Model& g, const std::vector<int>& wanted_outputs,
   if (threads < 2) {
     mp = plan_memory(requests, kArenaAlignment);
   } else {
-    // Every op's writes: a split op's threads write consecutive parts of each output, a chain's
-    // ops are written by the chain's thread, any other op by the caller's thread.
-    std::vector<int> writer(static_cast<size_t>(n_ops), 0);
-    for (const OpStep& step : plan.schedule.steps) {
-      if (step.split) writer[step.ops[0]] = kEveryThread;
-      for (size_t k = 0; k < step.chain_count(); ++k)
-        for (uint32_t j = step.chain_begin[k]; j < step.chain_begin[k + 1]; ++j) writer[step.ops[j]] = step.chain_thread[k];
-    }
     std::vector<BufferWrite> writes;
     for (int i = 0; i < n_ops; ++i) {
       if (!plan.op_enabled[static_cast<size_t>(i)]) continue;
@@ -215,16 +215,17 @@ ArenaPlan plan_arena(const fb::Model& g, const std::vector<int>& wanted_outputs,
         BufferWrite w;
         w.request = static_cast<size_t>(req);
         w.step = plan.schedule.step_of_op[static_cast<size_t>(i)];
-        w.offset = x->view_of() >= 0 ? static_cast<size_t>(x->view_offset()) * element_bytes : 0;
-        w.bytes = static_cast<size_t>(tensor_bytes(*x)) / 4 * element_bytes;
+        w.offset = x->view_of() >= 0 ? static_cast<size_t>(x->view_offset()) * options.element_bytes : 0;
+        w.bytes = static_cast<size_t>(tensor_bytes(*x)) / 4 * options.element_bytes;
         w.thread = writer[static_cast<size_t>(i)];
         writes.push_back(w);
       }
     }
     mp = plan_memory_by_writer(requests, writes, threads, kArenaAlignment);
-    const MemoryPlan by_size = plan_memory(requests, kArenaAlignment);
-    plan.cross_thread_write_bytes = cross_thread_write_bytes(requests, writes, threads, mp);
-    plan.cross_thread_write_bytes_by_size = cross_thread_write_bytes(requests, writes, threads, by_size);
+    if (options.count_cross_thread_writes) {
+      plan.cross_thread_write_bytes = cross_thread_write_bytes(requests, writes, threads, mp);
+      plan.cross_thread_write_bytes_by_size = cross_thread_write_bytes(requests, writes, threads, plan_memory(requests, kArenaAlignment));
+    }
   }
   plan.arena_bytes = mp.arena_bytes;
   plan.tensor_offset.assign(n_tensors, -1);

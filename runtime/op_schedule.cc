@@ -11,11 +11,10 @@ namespace {
 // Enough chains per thread for the shares to even out, and none above a thread's share of the work.
 constexpr size_t kMinChainsPerThread = 4;
 
+// A view's base (the loader refuses views of views), or the tensor itself.
 int32_t storage_root(const fb::Model& g, int32_t t) {
-  for (int32_t base = g.tensors()->Get(static_cast<uint32_t>(t))->view_of(); base >= 0;
-       base = g.tensors()->Get(static_cast<uint32_t>(t))->view_of())
-    t = base;
-  return t;
+  const int32_t base = g.tensors()->Get(static_cast<uint32_t>(t))->view_of();
+  return base >= 0 ? base : t;
 }
 
 // Per op, the later enabled ops that read bytes it writes. A view's readers depend on every writer
@@ -44,17 +43,16 @@ struct Components {
   }
 };
 
-// The longest tail of the op list (from `*first` on) whose ops fall into kMinChainsPerThread
-// independent chains per thread, none with more than 1/threads of the tail's cost; false when
-// there is none.
-bool find_chain_tail(const fb::Model& g, const std::vector<bool>& enabled, int threads, uint32_t* first) {
+// The start of the longest tail of the op list whose ops fall into kMinChainsPerThread independent
+// chains per thread, none with more than 1/threads of the tail's cost; n_ops when there is none.
+uint32_t find_chain_tail(const fb::Model& g, const std::vector<bool>& enabled, const std::vector<std::vector<uint32_t>>& succs,
+                         int threads) {
   const uint32_t n_ops = g.ops()->size();
-  const std::vector<std::vector<uint32_t>> succs = consumers(g, enabled);
   Components c{std::vector<uint32_t>(n_ops), std::vector<uint64_t>(n_ops, 0)};
   std::iota(c.parent.begin(), c.parent.end(), 0u);
   uint64_t total = 0, largest = 0;
   size_t chains = 0;
-  bool found = false;
+  uint32_t first = n_ops;
   for (uint32_t i = n_ops; i-- > 0;) {
     if (!enabled[i]) continue;
     c.cost[i] = std::max<uint64_t>(1, op_cost(*g.ops()->Get(i), g));
@@ -68,20 +66,18 @@ bool find_chain_tail(const fb::Model& g, const std::vector<bool>& enabled, int t
       --chains;
     }
     largest = std::max(largest, c.cost[c.root(i)]);
-    if (chains >= kMinChainsPerThread * static_cast<size_t>(threads) && largest * static_cast<uint64_t>(threads) <= total) {
-      *first = i;
-      found = true;
-    }
+    if (chains >= kMinChainsPerThread * static_cast<size_t>(threads) && largest * static_cast<uint64_t>(threads) <= total)
+      first = i;
   }
-  return found;
+  return first;
 }
 
 // The tail's chains, each in graph order, dealt to threads as pthreadpool will: thread t gets the
 // t-th share of the list by count, so each share is filled greedily by cost, largest chains first
 // (a thread that finishes early takes the small ones at the end of another's share).
-OpStep chain_step(const fb::Model& g, const std::vector<bool>& enabled, uint32_t first, int threads) {
+OpStep chain_step(const fb::Model& g, const std::vector<bool>& enabled, const std::vector<std::vector<uint32_t>>& succs,
+                  uint32_t first, int threads) {
   const uint32_t n_ops = g.ops()->size();
-  const std::vector<std::vector<uint32_t>> succs = consumers(g, enabled);
   Components c{std::vector<uint32_t>(n_ops), std::vector<uint64_t>(n_ops, 0)};
   std::iota(c.parent.begin(), c.parent.end(), 0u);
   for (uint32_t i = first; i < n_ops; ++i)
@@ -133,8 +129,9 @@ OpSchedule schedule_ops(const fb::Model& g, const std::vector<bool>& enabled, in
   const uint32_t n_ops = g.ops()->size();
   OpSchedule schedule;
   schedule.step_of_op.assign(n_ops, -1);
-  uint32_t tail = n_ops;
-  if (threads >= 2 && !find_chain_tail(g, enabled, threads, &tail)) tail = n_ops;
+  std::vector<std::vector<uint32_t>> succs;
+  if (threads >= 2) succs = consumers(g, enabled);
+  const uint32_t tail = threads >= 2 ? find_chain_tail(g, enabled, succs, threads) : n_ops;
   for (uint32_t i = 0; i < tail; ++i) {
     if (!enabled[i]) continue;
     schedule.step_of_op[i] = static_cast<int>(schedule.steps.size());
@@ -146,7 +143,7 @@ OpSchedule schedule_ops(const fb::Model& g, const std::vector<bool>& enabled, in
   if (tail < n_ops) {
     for (uint32_t i = tail; i < n_ops; ++i)
       if (enabled[i]) schedule.step_of_op[i] = static_cast<int>(schedule.steps.size());
-    schedule.steps.push_back(chain_step(g, enabled, tail, threads));
+    schedule.steps.push_back(chain_step(g, enabled, succs, tail, threads));
   }
   return schedule;
 }

@@ -114,7 +114,11 @@ Status Session::create(const Model& model, const SessionOptions& options, std::u
   // Operators take their pool at run time; creation needs none.
   pthreadpool_t creation_pool = s->pools_[0];
 
-  const ArenaPlan plan = plan_arena(g, wanted, s->threads_, precision == Precision::kFp16 ? 2 : 4);
+  ArenaPlanOptions plan_options;
+  plan_options.threads = s->threads_;
+  plan_options.element_bytes = precision == Precision::kFp16 ? 2 : 4;
+  plan_options.count_cross_thread_writes = options.profile;
+  const ArenaPlan plan = plan_arena(g, wanted, plan_options);
   s->arena_bytes_ = plan.arena_bytes;
   s->cross_thread_write_bytes_ = plan.cross_thread_write_bytes;
   s->cross_thread_write_bytes_by_size_ = plan.cross_thread_write_bytes_by_size;
@@ -148,9 +152,6 @@ Status Session::create(const Model& model, const SessionOptions& options, std::u
   s->steps_ = plan.schedule.steps;
   for (OpStep& step : s->steps_) {
     for (uint32_t& op : step.ops) op = prepared_index[op];
-    if (step.chain_count() == 0) continue;
-    s->chained_ops_ += step.ops.size();
-    s->chains_ += step.chain_count();
     s->chain_status_.resize(std::max(s->chain_status_.size(), step.chain_count()));
   }
   // One scratch block for all ops, except that chains side by side each get their own part.
@@ -248,6 +249,18 @@ void Session::run_chain(void* session, size_t chain) {
   Status status;
   for (uint32_t j = step.chain_begin[chain]; j < step.chain_begin[chain + 1] && status.ok(); ++j) status = s.run_op(step.ops[j], nullptr);
   s.chain_status_[chain] = std::move(status);
+}
+
+size_t Session::chained_ops() const {
+  size_t n = 0;
+  for (const OpStep& step : steps_) n += step.chain_count() ? step.ops.size() : 0;
+  return n;
+}
+
+size_t Session::chains() const {
+  size_t n = 0;
+  for (const OpStep& step : steps_) n += step.chain_count();
+  return n;
 }
 
 int Session::find_output(const std::string& name) const {

@@ -40,7 +40,7 @@ struct SessionOptions {
   // a benchmark times both counts through the same changes of the machine's load.
   bool alternate_threads = false;
   std::vector<std::string> outputs;  // graph outputs to compute; empty = all
-  bool profile = false;              // record the time of every op
+  bool profile = false;              // record the time of every op, count the plan's cross-thread writes
   Precision precision = Precision::kAuto;  // see runtime/precision.h
 };
 
@@ -98,12 +98,13 @@ class Session {
   // Per op type, summed over runs since create; empty unless SessionOptions::profile.
   std::vector<OpTiming> profile() const;
   // Bytes a frame's threads write over bytes another thread wrote last, under the arena's plan
-  // (writer_aware_planner.h) and under the size-ordered plan it replaces; 0 on one thread.
+  // (writer_aware_planner.h) and under the size-ordered plan it replaces; counted only with
+  // SessionOptions::profile, 0 on one thread.
   size_t cross_thread_write_bytes() const { return cross_thread_write_bytes_; }
   size_t cross_thread_write_bytes_by_size() const { return cross_thread_write_bytes_by_size_; }
   // The ops that run as chains side by side (op_schedule.h), and how many chains; 0 on one thread.
-  size_t chained_ops() const { return chained_ops_; }
-  size_t chains() const { return chains_; }
+  size_t chained_ops() const;
+  size_t chains() const;
   // Parallel regions (pool calls, each ending at a barrier) per frame, averaged over the runs
   // since create; 0 on one thread. Where a busy core stalls a multi-threaded frame.
   double parallel_regions_per_frame() const { return runs_ ? static_cast<double>(parallel_regions_) / static_cast<double>(runs_) : 0.0; }
@@ -131,7 +132,6 @@ class Session {
   std::vector<int> op_type_;  // fb::OpParams of each prepared op
   // The schedule's steps, with indices into ops_ instead of graph op indices.
   std::vector<OpStep> steps_;
-  size_t chained_ops_ = 0, chains_ = 0;
   // The step of chains being run, and each chain's result.
   const OpStep* running_step_ = nullptr;
   std::vector<Status> chain_status_;

@@ -175,7 +175,7 @@ const CommandSpec kBenchSpec = {
     "  --busy-threads K  K threads spin while the runs are timed, as an app's render thread would\n"
     "  --runs R          timed runs after the first (default 20)\n"
     "  --input X.npy     the input, as for egopose run (NCHW or NHWC); default: uniform noise in\n"
-    "                    the normalised range of a frame (about 8 % slower here than a real image)\n"
+    "                    the normalised range of a frame (about 5 % slower here than a real image)\n"
     "  --precision P     auto (default: fp16 where the CPU has FP16 arithmetic and the weights are\n"
     "                    fp16), fp32 or fp16 (fails on a CPU without FP16 arithmetic)\n"
     "  --json            one JSON object instead of text\n"

@@ -50,21 +50,8 @@ TEST_CASE("buffers of one chain share bytes by their times in it, buffers of two
 TEST_CASE("plan_memory never overlaps live buffers (randomized)") {
   auto rng = test::make_rng(11);
   for (int round = 0; round < 200; ++round) {
-    const int n = test::random_int(rng, 1, 60);
-    std::vector<BufferRequest> r(static_cast<size_t>(n));
     size_t total = 0;
-    for (auto& b : r) {
-      b.bytes = static_cast<size_t>(test::random_int(rng, 0, 5000));
-      b.first_use = test::random_int(rng, -1, 40);
-      b.last_use = b.first_use + test::random_int(rng, 0, 10);
-      if (test::random_int(rng, 0, 3) == 0) {  // private to one of three chains of step 20
-        b.first_use = b.last_use = 20;
-        b.chain = test::random_int(rng, 0, 2);
-        b.chain_first = test::random_int(rng, 0, 8);
-        b.chain_last = b.chain_first + test::random_int(rng, 0, 4);
-      }
-      total += (b.bytes + 63) / 64 * 64;
-    }
+    const std::vector<BufferRequest> r = test::random_requests(rng, &total);
     MemoryPlan p = plan_memory(r, 64);
     CHECK(p.arena_bytes <= total);
     INFO("round " << round);

@@ -158,7 +158,9 @@ TEST_CASE("schedule: one thread, too few chains for the threads, or a single cha
 TEST_CASE("schedule: ops that no requested output needs get no step") {
   auto rng = test::make_rng(0xD15A);
   const auto model = load(branches_graph(rng));
-  const ArenaPlan plan = plan_arena(model->graph(), {model->find_output("branch3")}, 2);
+  ArenaPlanOptions two_threads;
+  two_threads.threads = 2;
+  const ArenaPlan plan = plan_arena(model->graph(), {model->find_output("branch3")}, two_threads);
   check_order(model->graph(), plan.schedule, 3);  // the trunk and branch 3's two convs
   for (uint32_t i = 0; i < model->graph().ops()->size(); ++i)
     CHECK((plan.schedule.step_of_op[i] >= 0) == static_cast<bool>(plan.op_enabled[i]));

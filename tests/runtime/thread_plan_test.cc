@@ -25,8 +25,11 @@ std::unique_ptr<Model> load_real_model() {
 
 TEST_CASE("thread plan: the network's 2-thread arena halves the bytes written over another thread's") {
   const auto model = load_real_model();
-  const ArenaPlan one = plan_arena(model->graph(), {});
-  const ArenaPlan two = plan_arena(model->graph(), {}, 2);
+  ArenaPlanOptions counted;
+  counted.count_cross_thread_writes = true;
+  const ArenaPlan one = plan_arena(model->graph(), {}, counted);
+  counted.threads = 2;
+  const ArenaPlan two = plan_arena(model->graph(), {}, counted);
   MESSAGE("arena " << one.arena_bytes << " B at 1 thread, " << two.arena_bytes << " B at 2; writes over another thread's "
                    << two.cross_thread_write_bytes << " B per frame, " << two.cross_thread_write_bytes_by_size
                    << " B under the size-ordered plan");
@@ -39,8 +42,10 @@ TEST_CASE("thread plan: the network's 2-thread arena halves the bytes written ov
 TEST_CASE("thread plan: at 2 threads the network's heads run as chains side by side, at 1 in graph order") {
   const auto model = load_real_model();
   const fb::Model& g = model->graph();
-  for (const OpStep& step : plan_arena(g, {}, 1).schedule.steps) CHECK(step.chain_count() == 0);
-  const OpSchedule s = plan_arena(g, {}, 2).schedule;
+  for (const OpStep& step : plan_arena(g, {}).schedule.steps) CHECK(step.chain_count() == 0);
+  ArenaPlanOptions two_threads;
+  two_threads.threads = 2;
+  const OpSchedule s = plan_arena(g, {}, two_threads).schedule;
   const OpStep* tail = nullptr;
   for (const OpStep& step : s.steps)
     if (step.chain_count()) {

@@ -73,26 +73,15 @@ TEST_CASE("plan_memory_by_writer places a split buffer where each thread's part 
 TEST_CASE("plan_memory_by_writer never overlaps live buffers (randomized)") {
   auto rng = test::make_rng(0x3A1);
   for (int round = 0; round < 200; ++round) {
-    const int n = test::random_int(rng, 1, 60);
     const int threads = test::random_int(rng, 2, 5);
-    std::vector<BufferRequest> r(static_cast<size_t>(n));
-    std::vector<BufferWrite> w;
     size_t total = 0;
+    const std::vector<BufferRequest> r = test::random_requests(rng, &total);
+    std::vector<BufferWrite> w;
     for (size_t i = 0; i < r.size(); ++i) {
-      BufferRequest& b = r[i];
-      b.bytes = static_cast<size_t>(test::random_int(rng, 0, 5000));
-      b.first_use = test::random_int(rng, -1, 40);
-      b.last_use = b.first_use + test::random_int(rng, 0, 10);
-      if (test::random_int(rng, 0, 3) == 0) {  // private to one of three chains of step 20
-        b.first_use = b.last_use = 20;
-        b.chain = test::random_int(rng, 0, 2);
-        b.chain_first = test::random_int(rng, 0, 8);
-        b.chain_last = b.chain_first + test::random_int(rng, 0, 4);
-      }
-      total += (b.bytes + 63) / 64 * 64;
+      const BufferRequest& b = r[i];
       // One to four writes into it while it lives, some of them into a part (a view).
       for (int k = test::random_int(rng, 1, 4); k > 0; --k) {
-        BufferWrite x = whole(i, test::random_int(rng, b.first_use, b.last_use + 1), 0, test::random_int(rng, 0, 2) == 1);
+        BufferWrite x = whole(i, test::random_int(rng, b.first_use, b.last_use), 0, test::random_int(rng, 0, 2) == 1);
         if (b.chain >= 0) x.thread = b.chain % threads;  // a chain's ops write on its thread
         x.offset = static_cast<size_t>(test::random_int(rng, 0, static_cast<int>(b.bytes / 2)));
         x.bytes = static_cast<size_t>(test::random_int(rng, 0, static_cast<int>(b.bytes - x.offset)));
