@@ -1,65 +1,67 @@
 #include "kernels/kernel_table.h"
 
 #include <cstdlib>
+#include <type_traits>
+
+#include "kernels/kernel_list.h"  // generated: EGP_KERNEL_OPS, EGP_{FLOAT,HALF}_KERNEL_ISAS
 
 namespace egp::kernels {
+
+// The per-ISA builds of every op (<op>/<op>.cc, one object per ISA), declared from the table's
+// own field types so a signature can only be written once.
+#define EGP_DECLARE_FLOAT_KERNEL(op, isa) std::remove_pointer_t<decltype(KernelTable::op)> op##_##isa;
+#define EGP_DECLARE_HALF_KERNEL(op, isa) std::remove_pointer_t<decltype(HalfKernelTable::op)> op##_##isa;
+#define EGP_DECLARE_FLOAT_ISA(isa, enumerator) EGP_KERNEL_OPS(EGP_DECLARE_FLOAT_KERNEL, isa)
+#define EGP_DECLARE_HALF_ISA(isa, enumerator) EGP_KERNEL_OPS(EGP_DECLARE_HALF_KERNEL, isa)
+EGP_FLOAT_KERNEL_ISAS(EGP_DECLARE_FLOAT_ISA)
+EGP_HALF_KERNEL_ISAS(EGP_DECLARE_HALF_ISA)
+
 namespace {
 
-// copy_suffix: strided_copy is memory-bound, so every ISA table shares the scalar twin.
-#define EGP_KERNEL_TABLE(isa_value, name_string, suffix, copy_suffix)                                          \
-  KernelTable {                                                                                                \
-    isa_value, name_string, swish_##suffix, sigmoid_##suffix, add_##suffix, channel_scale_##suffix,            \
-        global_avg_pool_##suffix, maxpool2d_zero_##suffix, upsample2x_nearest_##suffix, weighted_sum_##suffix, \
-        strided_copy_##copy_suffix                                                                             \
-  }
+#define EGP_SET_KERNEL(op, suffix) table.op = op##_##suffix;
 
-constexpr KernelTable kRefTable = EGP_KERNEL_TABLE(Isa::kScalar, "ref", ref, ref);
-constexpr KernelTable kScalarTable = EGP_KERNEL_TABLE(Isa::kScalar, "scalar", scalar, scalar);
-#if EGP_KERNELS_X86
-constexpr KernelTable kAvx2Table = EGP_KERNEL_TABLE(Isa::kAvx2, "avx2", avx2, scalar);
-constexpr KernelTable kAvx512Table = EGP_KERNEL_TABLE(Isa::kAvx512, "avx512", avx512, scalar);
-#endif
-#if EGP_KERNELS_NEON
-constexpr KernelTable kNeonTable = EGP_KERNEL_TABLE(Isa::kNeon, "neon", neon, scalar);
-#endif
+constexpr KernelTable kRefTable = [] {
+  KernelTable table{Isa::kScalar, "ref"};
+  EGP_KERNEL_OPS(EGP_SET_KERNEL, ref)
+  return table;
+}();
 
-#undef EGP_KERNEL_TABLE
+constexpr HalfKernelTable kHalfRefTable = [] {
+  HalfKernelTable table{"ref"};
+  EGP_KERNEL_OPS(EGP_SET_KERNEL, ref_f16)
+  return table;
+}();
 
-// copy_suffix as above: the NEON FP16 table copies halves with the portable twin.
-#define EGP_HALF_KERNEL_TABLE(name_string, suffix, copy_suffix)                                                \
-  HalfKernelTable {                                                                                            \
-    name_string, swish_##suffix, sigmoid_##suffix, add_##suffix, channel_scale_##suffix,                       \
-        global_avg_pool_##suffix, maxpool2d_zero_##suffix, upsample2x_nearest_##suffix, weighted_sum_##suffix, \
-        strided_copy_##copy_suffix                                                                             \
-  }
+#define EGP_FLOAT_TABLE(isa, enumerator)      \
+  [] {                                        \
+    KernelTable table{Isa::enumerator, #isa}; \
+    EGP_KERNEL_OPS(EGP_SET_KERNEL, isa)       \
+    return table;                             \
+  }(),
+constexpr KernelTable kFloatTables[] = {EGP_FLOAT_KERNEL_ISAS(EGP_FLOAT_TABLE)};
 
-constexpr HalfKernelTable kHalfRefTable = EGP_HALF_KERNEL_TABLE("ref", f16_ref, f16_ref);
-#if EGP_KERNELS_NEON
-constexpr HalfKernelTable kHalfNeonTable = EGP_HALF_KERNEL_TABLE("neon_f16", f16_neon, f16_scalar);
-#endif
+#define EGP_HALF_TABLE(isa, enumerator)                  \
+  constexpr HalfKernelTable kHalfTable_##isa = [] { \
+    HalfKernelTable table{#isa};                    \
+    EGP_KERNEL_OPS(EGP_SET_KERNEL, isa)             \
+    return table;                                   \
+  }();
+EGP_HALF_KERNEL_ISAS(EGP_HALF_TABLE)
+#define EGP_HALF_TABLE_ADDRESS(isa, enumerator) &kHalfTable_##isa,
+// The fp16 builds, null-terminated (only aarch64 has one: it needs FP16 arithmetic, the
+// condition for every fp16 kernel).
+constexpr const HalfKernelTable* kHalfBuilds[] = {EGP_HALF_KERNEL_ISAS(EGP_HALF_TABLE_ADDRESS) nullptr};
 
-#undef EGP_HALF_KERNEL_TABLE
+const KernelTable& scalar_table() { return kFloatTables[0]; }  // scalar is first in every build
 
 }  // namespace
 
 const KernelTable& kernel_table(Isa isa) {
-  if (!isa_available(isa)) return kScalarTable;
-  switch (isa) {
-    case Isa::kScalar:
-      return kScalarTable;
-#if EGP_KERNELS_X86
-    case Isa::kAvx2:
-      return kAvx2Table;
-    case Isa::kAvx512:
-      return kAvx512Table;
-#endif
-#if EGP_KERNELS_NEON
-    case Isa::kNeon:
-      return kNeonTable;
-#endif
-    default:
-      return kScalarTable;
+  if (!isa_available(isa)) return scalar_table();
+  for (const KernelTable& table : kFloatTables) {
+    if (table.isa == isa) return table;
   }
+  return scalar_table();
 }
 
 const KernelTable& reference_kernel_table() { return kRefTable; }
@@ -67,13 +69,11 @@ const KernelTable& reference_kernel_table() { return kRefTable; }
 const HalfKernelTable& half_reference_kernel_table() { return kHalfRefTable; }
 
 const HalfKernelTable& best_half_kernel_table() {
-#if EGP_KERNELS_NEON
   // EGP_FORCE_ISA=scalar also picks the references here (fp32 arithmetic on fp16 storage): it
   // separates our kernels' share of an fp16 session's error from XNNPACK's.
   Isa forced;
   const bool scalar_forced = parse_isa(std::getenv("EGP_FORCE_ISA"), &forced) && forced == Isa::kScalar;
-  if (fp16_arithmetic_available() && !scalar_forced) return kHalfNeonTable;
-#endif
+  if (kHalfBuilds[0] != nullptr && fp16_arithmetic_available() && !scalar_forced) return *kHalfBuilds[0];
   return kHalfRefTable;
 }
 

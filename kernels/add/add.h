@@ -14,15 +14,10 @@ namespace egp::kernels {
 using AddFn = void (*)(const float* a, const float* b, float* y, size_t begin, size_t end, Activation act);
 
 void add_ref(const float* a, const float* b, float* y, size_t begin, size_t end, Activation act);
-void add_scalar(const float* a, const float* b, float* y, size_t begin, size_t end, Activation act);
-void add_avx2(const float* a, const float* b, float* y, size_t begin, size_t end, Activation act);
-void add_avx512(const float* a, const float* b, float* y, size_t begin, size_t end, Activation act);
-void add_neon(const float* a, const float* b, float* y, size_t begin, size_t end, Activation act);
 
 // fp16 storage: the sum is the half sum (one rounding, what FP16 arithmetic gives), then swish
 // in double (ref) or in half (_neon_f16, ARMv8.2 FP16; as swish.h), rounded to half.
 using AddF16Fn = void (*)(const uint16_t* a, const uint16_t* b, uint16_t* y, size_t begin, size_t end, Activation act);
-void add_f16_ref(const uint16_t* a, const uint16_t* b, uint16_t* y, size_t begin, size_t end, Activation act);
-void add_f16_neon(const uint16_t* a, const uint16_t* b, uint16_t* y, size_t begin, size_t end, Activation act);
+void add_ref_f16(const uint16_t* a, const uint16_t* b, uint16_t* y, size_t begin, size_t end, Activation act);
 
 }  // namespace egp::kernels

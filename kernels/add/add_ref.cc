@@ -23,7 +23,7 @@ void add_ref(const float* a, const float* b, float* y, size_t begin, size_t end,
   add_loop(a, b, y, begin, end, act);
 }
 
-void add_f16_ref(const uint16_t* a, const uint16_t* b, uint16_t* y, size_t begin, size_t end, Activation act) {
+void add_ref_f16(const uint16_t* a, const uint16_t* b, uint16_t* y, size_t begin, size_t end, Activation act) {
   add_loop(a, b, y, begin, end, act);
 }
 

@@ -16,21 +16,11 @@ using ChannelScaleFn = void (*)(const float* x, const float* scale, float* y, in
 
 void channel_scale_ref(const float* x, const float* scale, float* y, int channels, size_t pixel_begin,
                        size_t pixel_end);
-void channel_scale_scalar(const float* x, const float* scale, float* y, int channels, size_t pixel_begin,
-                          size_t pixel_end);
-void channel_scale_avx2(const float* x, const float* scale, float* y, int channels, size_t pixel_begin,
-                        size_t pixel_end);
-void channel_scale_avx512(const float* x, const float* scale, float* y, int channels, size_t pixel_begin,
-                          size_t pixel_end);
-void channel_scale_neon(const float* x, const float* scale, float* y, int channels, size_t pixel_begin,
-                        size_t pixel_end);
 
 // fp16 storage: the product rounded to half once (exact twins).
 using ChannelScaleF16Fn = void (*)(const uint16_t* x, const uint16_t* scale, uint16_t* y, int channels,
                                    size_t pixel_begin, size_t pixel_end);
-void channel_scale_f16_ref(const uint16_t* x, const uint16_t* scale, uint16_t* y, int channels, size_t pixel_begin,
+void channel_scale_ref_f16(const uint16_t* x, const uint16_t* scale, uint16_t* y, int channels, size_t pixel_begin,
                            size_t pixel_end);
-void channel_scale_f16_neon(const uint16_t* x, const uint16_t* scale, uint16_t* y, int channels, size_t pixel_begin,
-                            size_t pixel_end);
 
 }  // namespace egp::kernels

@@ -21,7 +21,7 @@ void channel_scale_ref(const float* x, const float* scale, float* y, int channel
   scale_loop(x, scale, y, channels, pixel_begin, pixel_end);
 }
 
-void channel_scale_f16_ref(const uint16_t* x, const uint16_t* scale, uint16_t* y, int channels, size_t pixel_begin,
+void channel_scale_ref_f16(const uint16_t* x, const uint16_t* scale, uint16_t* y, int channels, size_t pixel_begin,
                            size_t pixel_end) {
   scale_loop(x, scale, y, channels, pixel_begin, pixel_end);
 }

@@ -16,21 +16,11 @@ using GlobalAvgPoolFn = void (*)(const float* x, size_t pixels, int channels, fl
 
 void global_avg_pool_ref(const float* x, size_t pixels, int channels, float* out, int channel_begin,
                          int channel_end);
-void global_avg_pool_scalar(const float* x, size_t pixels, int channels, float* out, int channel_begin,
-                            int channel_end);
-void global_avg_pool_avx2(const float* x, size_t pixels, int channels, float* out, int channel_begin,
-                          int channel_end);
-void global_avg_pool_avx512(const float* x, size_t pixels, int channels, float* out, int channel_begin,
-                            int channel_end);
-void global_avg_pool_neon(const float* x, size_t pixels, int channels, float* out, int channel_begin,
-                          int channel_end);
 
 // fp16 storage: the mean of the halves rounded to half; the ref sums in double, _neon_f16 in fp32.
 using GlobalAvgPoolF16Fn = void (*)(const uint16_t* x, size_t pixels, int channels, uint16_t* out, int channel_begin,
                                     int channel_end);
-void global_avg_pool_f16_ref(const uint16_t* x, size_t pixels, int channels, uint16_t* out, int channel_begin,
+void global_avg_pool_ref_f16(const uint16_t* x, size_t pixels, int channels, uint16_t* out, int channel_begin,
                              int channel_end);
-void global_avg_pool_f16_neon(const uint16_t* x, size_t pixels, int channels, uint16_t* out, int channel_begin,
-                              int channel_end);
 
 }  // namespace egp::kernels

@@ -22,7 +22,7 @@ void global_avg_pool_ref(const float* x, size_t pixels, int channels, float* out
   pool_loop(x, pixels, channels, out, channel_begin, channel_end);
 }
 
-void global_avg_pool_f16_ref(const uint16_t* x, size_t pixels, int channels, uint16_t* out, int channel_begin,
+void global_avg_pool_ref_f16(const uint16_t* x, size_t pixels, int channels, uint16_t* out, int channel_begin,
                              int channel_end) {
   pool_loop(x, pixels, channels, out, channel_begin, channel_end);
 }

@@ -5,7 +5,7 @@
 
 #include <cstddef>
 
-#include "kernels/internal/exp_constants.h"
+#include "kernels/simd/exp_constants.h"
 #include "kernels/internal/window.h"
 #include "kernels/maxpool2d_zero/maxpool2d_zero.h"
 #include "kernels/weighted_sum/weighted_sum.h"
@@ -103,7 +103,7 @@ static inline FuseInputSlice<Element> make_fuse_input_slice(const WeightedSumPar
     const int rr = r < wy.count ? r : wy.count - 1;  // wy.count >= 1 for valid shapes
     s.rows[r] = row.row[i] + static_cast<size_t>(rr > 0 ? rr : 0) * in_row + c0;
   }
-  s.floor = wy.padded || wy.count == 0 ? 0.0f : -kPosInf;
+  s.floor = wy.padded || wy.count == 0 ? 0.0f : -simd::kPosInf;
   s.pad_left = plan.pad_left[i];
   s.w = in.w;
   return s;

@@ -1,63 +1,84 @@
-// Shape helpers (plain code, no ISA flags).
+// Zero-padded max-pool, written once over the SIMD vocabulary. The BiFPN's 3x3 s2 SAME pool runs
+// as a one-input weighted sum (exact, and it reuses column maxima between windows); any other
+// shape goes per output pixel, a vector of channels at a time (the last one partial), max-reducing
+// the window's in-range cells in a register. Where max() may drop a NaN (x86) it is tracked in a
+// mask, one compare per pair of cells.
+#include <cstddef>
+
+#include "kernels/internal/window.h"
 #include "kernels/maxpool2d_zero/maxpool2d_zero.h"
+#include "kernels/simd/simd.h"
 #include "kernels/weighted_sum/weighted_sum.h"
 
 namespace egp::kernels {
 
-MaxPoolParams maxpool_params_explicit(int in_h, int in_w, int channels, int kernel_h, int kernel_w, int stride_h,
-                                      int stride_w, int pad_top, int pad_left, int pad_bottom, int pad_right) {
-  MaxPoolParams p{};
-  p.in_h = in_h;
-  p.in_w = in_w;
-  p.channels = channels;
-  p.kernel_h = kernel_h;
-  p.kernel_w = kernel_w;
-  p.stride_h = stride_h;
-  p.stride_w = stride_w;
-  p.pad_top = pad_top;
-  p.pad_left = pad_left;
-  p.out_h = (in_h + pad_top + pad_bottom - kernel_h) / stride_h + 1;
-  p.out_w = (in_w + pad_left + pad_right - kernel_w) / stride_w + 1;
-  return p;
+void EGP_KERNEL(weighted_sum)(const WeightedSumParamsOf<simd::Elem>& params, simd::Elem* out, int row_begin,
+                              int row_end);
+
+namespace {
+
+using namespace simd;
+
+template <bool kPartial>
+inline Vec load_cell(const Elem* p, Tail t) {
+  return kPartial ? load(p, t) : load(p);
 }
 
-int same_pad_before(int in_size, int out_size, int kernel, int stride) {
-  const int total = (out_size - 1) * stride + kernel - in_size;
-  return total > 0 ? total / 2 : 0;
+template <bool kPartial>
+inline void pool_slice(const Elem* win, int rows, int cols, size_t row_stride, size_t c_count, Vec init, Elem* dst,
+                       Tail t) {
+  Vec m = init;
+  NanMask nan = no_nan();
+  for (int r = 0; r < rows; ++r) {
+    const Elem* cell = win + static_cast<size_t>(r) * row_stride;
+    int k = 0;
+    for (; k + 2 <= cols; k += 2, cell += 2 * c_count) {
+      const Vec a = load_cell<kPartial>(cell, t);
+      const Vec b = load_cell<kPartial>(cell + c_count, t);
+      m = max(max(m, a), b);
+      if constexpr (!kMaxPropagatesNan) nan = either(nan, nan_of(a, b));
+    }
+    if (k < cols) {
+      const Vec a = load_cell<kPartial>(cell, t);
+      m = max(m, a);
+      if constexpr (!kMaxPropagatesNan) nan = either(nan, nan_of(a, a));
+    }
+  }
+  if (kPartial) {
+    store(dst, with_nan(m, nan), t);
+  } else {
+    store(dst, with_nan(m, nan));
+  }
 }
 
-MaxPoolParams maxpool_params_same(int in_h, int in_w, int channels, int kernel_h, int kernel_w, int stride_h,
-                                  int stride_w) {
-  MaxPoolParams p{};
-  p.in_h = in_h;
-  p.in_w = in_w;
-  p.channels = channels;
-  p.kernel_h = kernel_h;
-  p.kernel_w = kernel_w;
-  p.stride_h = stride_h;
-  p.stride_w = stride_w;
-  p.out_h = (in_h + stride_h - 1) / stride_h;
-  p.out_w = (in_w + stride_w - 1) / stride_w;
-  p.pad_top = same_pad_before(in_h, p.out_h, kernel_h, stride_h);
-  p.pad_left = same_pad_before(in_w, p.out_w, kernel_w, stride_w);
-  return p;
-}
+}  // namespace
 
-bool maxpool_is_same_3x3s2(const MaxPoolParams& p) {
-  return p.kernel_h == 3 && p.kernel_w == 3 && p.stride_h == 2 && p.stride_w == 2 && p.out_h == (p.in_h + 1) / 2 &&
-         p.out_w == (p.in_w + 1) / 2 && p.pad_top == same_pad_before(p.in_h, p.out_h, 3, 2) &&
-         p.pad_left == same_pad_before(p.in_w, p.out_w, 3, 2);
-}
-
-WeightedSumParams maxpool_as_weighted_sum(const MaxPoolParams& p, const float* in) {
-  WeightedSumParams w{};
-  w.out_h = p.out_h;
-  w.out_w = p.out_w;
-  w.channels = p.channels;
-  w.count = 1;
-  w.inputs[0] = {in, p.in_h, p.in_w, FuseTransform::kMaxPool3x3s2, 1.0f};
-  w.activation = Activation::kNone;
-  return w;
+void EGP_KERNEL(maxpool2d_zero)(const MaxPoolParams& p, const Elem* in, Elem* out, int row_begin, int row_end) {
+  if (maxpool_is_same_3x3s2(p)) {
+    EGP_KERNEL(weighted_sum)(maxpool_as_weighted_sum(p, in), out, row_begin, row_end);
+    return;
+  }
+  using namespace internal;
+  const size_t c_count = static_cast<size_t>(p.channels);
+  const size_t row_stride = static_cast<size_t>(p.in_w) * c_count;
+  const size_t c_main = c_count - c_count % kWidth;
+  const Tail rest = tail(c_count - c_main);
+  for (int y = row_begin; y < row_end; ++y) {
+    const WindowSpan wy = clip_window(y * p.stride_h - p.pad_top, p.kernel_h, p.in_h);
+    Elem* dst = out + static_cast<size_t>(y) * static_cast<size_t>(p.out_w) * c_count;
+    for (int x = 0; x < p.out_w; ++x, dst += c_count) {
+      const WindowSpan wx = clip_window(x * p.stride_w - p.pad_left, p.kernel_w, p.in_w);
+      // Padded cells are zeros; a window entirely in the padding (pad >= kernel) reads nothing.
+      const Vec init = wy.padded || wx.padded ? zero() : splat(-kPosInf);
+      const int rows = wx.count == 0 ? 0 : wy.count;
+      const Elem* win =
+          rows == 0 ? in : in + static_cast<size_t>(wy.begin) * row_stride + static_cast<size_t>(wx.begin) * c_count;
+      for (size_t c = 0; c < c_main; c += kWidth) {
+        pool_slice<false>(win + c, rows, wx.count, row_stride, c_count, init, dst + c, rest);
+      }
+      if (c_main < c_count) pool_slice<true>(win + c_main, rows, wx.count, row_stride, c_count, init, dst + c_main, rest);
+    }
+  }
 }
 
 }  // namespace egp::kernels

@@ -43,15 +43,10 @@ using MaxPool2dZeroFn = void (*)(const MaxPoolParams& params, const float* in, f
                                  int row_end);
 
 void maxpool2d_zero_ref(const MaxPoolParams& params, const float* in, float* out, int row_begin, int row_end);
-void maxpool2d_zero_scalar(const MaxPoolParams& params, const float* in, float* out, int row_begin, int row_end);
-void maxpool2d_zero_avx2(const MaxPoolParams& params, const float* in, float* out, int row_begin, int row_end);
-void maxpool2d_zero_avx512(const MaxPoolParams& params, const float* in, float* out, int row_begin, int row_end);
-void maxpool2d_zero_neon(const MaxPoolParams& params, const float* in, float* out, int row_begin, int row_end);
 
 // fp16 storage; exact like the float twins.
 using MaxPool2dZeroF16Fn = void (*)(const MaxPoolParams& params, const uint16_t* in, uint16_t* out, int row_begin,
                                     int row_end);
-void maxpool2d_zero_f16_ref(const MaxPoolParams& params, const uint16_t* in, uint16_t* out, int row_begin, int row_end);
-void maxpool2d_zero_f16_neon(const MaxPoolParams& params, const uint16_t* in, uint16_t* out, int row_begin, int row_end);
+void maxpool2d_zero_ref_f16(const MaxPoolParams& params, const uint16_t* in, uint16_t* out, int row_begin, int row_end);
 
 }  // namespace egp::kernels

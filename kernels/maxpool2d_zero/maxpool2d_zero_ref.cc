@@ -41,7 +41,7 @@ void maxpool2d_zero_ref(const MaxPoolParams& p, const float* in, float* out, int
   maxpool_loop(p, in, out, row_begin, row_end);
 }
 
-void maxpool2d_zero_f16_ref(const MaxPoolParams& p, const uint16_t* in, uint16_t* out, int row_begin, int row_end) {
+void maxpool2d_zero_ref_f16(const MaxPoolParams& p, const uint16_t* in, uint16_t* out, int row_begin, int row_end) {
   maxpool_loop(p, in, out, row_begin, row_end);
 }
 

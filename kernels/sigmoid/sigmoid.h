@@ -13,15 +13,10 @@ namespace egp::kernels {
 using SigmoidFn = void (*)(const float* x, float* y, size_t begin, size_t end);
 
 void sigmoid_ref(const float* x, float* y, size_t begin, size_t end);
-void sigmoid_scalar(const float* x, float* y, size_t begin, size_t end);
-void sigmoid_avx2(const float* x, float* y, size_t begin, size_t end);    // x86-64 builds only
-void sigmoid_avx512(const float* x, float* y, size_t begin, size_t end);  // x86-64 builds only
-void sigmoid_neon(const float* x, float* y, size_t begin, size_t end);    // aarch64 builds only
 
 // fp16 storage, as swish.h's fp16 twins.
 using SigmoidF16Fn = void (*)(const uint16_t* x, uint16_t* y, size_t begin, size_t end);
-void sigmoid_f16_ref(const uint16_t* x, uint16_t* y, size_t begin, size_t end);
-void sigmoid_f16_neon(const uint16_t* x, uint16_t* y, size_t begin, size_t end);
+void sigmoid_ref_f16(const uint16_t* x, uint16_t* y, size_t begin, size_t end);
 
 // The definition, in double: 1 / (1 + exp(-x)).
 double sigmoid_reference(double x);

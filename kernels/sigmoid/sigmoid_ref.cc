@@ -17,6 +17,6 @@ void sigmoid_loop(const Element* x, Element* y, size_t begin, size_t end) {
 double sigmoid_reference(double x) { return 1.0 / (1.0 + std::exp(-x)); }
 
 void sigmoid_ref(const float* x, float* y, size_t begin, size_t end) { sigmoid_loop(x, y, begin, end); }
-void sigmoid_f16_ref(const uint16_t* x, uint16_t* y, size_t begin, size_t end) { sigmoid_loop(x, y, begin, end); }
+void sigmoid_ref_f16(const uint16_t* x, uint16_t* y, size_t begin, size_t end) { sigmoid_loop(x, y, begin, end); }
 
 }  // namespace egp::kernels

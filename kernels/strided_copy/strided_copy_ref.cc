@@ -29,7 +29,7 @@ void strided_copy_ref(const StridedCopyParams& params, const float* src, float* 
   copy_each(params, src, dst, begin, end);
 }
 
-void strided_copy_f16_ref(const StridedCopyParams& params, const uint16_t* src, uint16_t* dst, int64_t begin,
+void strided_copy_ref_f16(const StridedCopyParams& params, const uint16_t* src, uint16_t* dst, int64_t begin,
                           int64_t end) {
   copy_each(params, src, dst, begin, end);
 }

@@ -13,18 +13,13 @@ namespace egp::kernels {
 using SwishFn = void (*)(const float* x, float* y, size_t begin, size_t end);
 
 void swish_ref(const float* x, float* y, size_t begin, size_t end);
-void swish_scalar(const float* x, float* y, size_t begin, size_t end);
-void swish_avx2(const float* x, float* y, size_t begin, size_t end);    // x86-64 builds only
-void swish_avx512(const float* x, float* y, size_t begin, size_t end);  // x86-64 builds only
-void swish_neon(const float* x, float* y, size_t begin, size_t end);    // aarch64 builds only
 
 // fp16 storage: y = swish(x) rounded to half. The _ref computes in double from the widened
 // halves; _neon_f16 (aarch64 builds, ARMv8.2 FP16 CPUs only) computes in half: within 3 half
 // ulps + 2^-20 of the ref for every half (tests/kernels/f16_kernels_test.cc), 0 below -20 (the
 // true value rounds to 0 there), NaN -> NaN, +inf -> +inf, -inf -> 0.
 using SwishF16Fn = void (*)(const uint16_t* x, uint16_t* y, size_t begin, size_t end);
-void swish_f16_ref(const uint16_t* x, uint16_t* y, size_t begin, size_t end);
-void swish_f16_neon(const uint16_t* x, uint16_t* y, size_t begin, size_t end);
+void swish_ref_f16(const uint16_t* x, uint16_t* y, size_t begin, size_t end);
 
 // The definition every swish in the library is checked against, in double:
 // x / (1 + exp(-x)), with swish(+inf) = +inf and swish(-inf) = -0.

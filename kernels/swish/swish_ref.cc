@@ -20,6 +20,6 @@ double swish_reference(double x) {
 }
 
 void swish_ref(const float* x, float* y, size_t begin, size_t end) { swish_loop(x, y, begin, end); }
-void swish_f16_ref(const uint16_t* x, uint16_t* y, size_t begin, size_t end) { swish_loop(x, y, begin, end); }
+void swish_ref_f16(const uint16_t* x, uint16_t* y, size_t begin, size_t end) { swish_loop(x, y, begin, end); }
 
 }  // namespace egp::kernels

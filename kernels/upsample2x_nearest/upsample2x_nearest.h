@@ -16,21 +16,11 @@ using Upsample2xNearestFn = void (*)(const Upsample2xParams& params, const float
                                      int row_end);
 
 void upsample2x_nearest_ref(const Upsample2xParams& params, const float* in, float* out, int row_begin, int row_end);
-void upsample2x_nearest_scalar(const Upsample2xParams& params, const float* in, float* out, int row_begin,
-                               int row_end);
-void upsample2x_nearest_avx2(const Upsample2xParams& params, const float* in, float* out, int row_begin,
-                             int row_end);
-void upsample2x_nearest_avx512(const Upsample2xParams& params, const float* in, float* out, int row_begin,
-                               int row_end);
-void upsample2x_nearest_neon(const Upsample2xParams& params, const float* in, float* out, int row_begin,
-                             int row_end);
 
 // fp16 storage; exact (a copy of the half bits).
 using Upsample2xNearestF16Fn = void (*)(const Upsample2xParams& params, const uint16_t* in, uint16_t* out,
                                         int row_begin, int row_end);
-void upsample2x_nearest_f16_ref(const Upsample2xParams& params, const uint16_t* in, uint16_t* out, int row_begin,
+void upsample2x_nearest_ref_f16(const Upsample2xParams& params, const uint16_t* in, uint16_t* out, int row_begin,
                                 int row_end);
-void upsample2x_nearest_f16_neon(const Upsample2xParams& params, const uint16_t* in, uint16_t* out, int row_begin,
-                                 int row_end);
 
 }  // namespace egp::kernels

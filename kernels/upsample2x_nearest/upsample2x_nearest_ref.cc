@@ -24,7 +24,7 @@ void upsample2x_nearest_ref(const Upsample2xParams& params, const float* in, flo
   upsample_loop(params, in, out, row_begin, row_end);
 }
 
-void upsample2x_nearest_f16_ref(const Upsample2xParams& params, const uint16_t* in, uint16_t* out, int row_begin,
+void upsample2x_nearest_ref_f16(const Upsample2xParams& params, const uint16_t* in, uint16_t* out, int row_begin,
                                 int row_end) {
   upsample_loop(params, in, out, row_begin, row_end);
 }

@@ -5,6 +5,7 @@
 #include <cstdint>
 
 #include "kernels/activation.h"
+#include "kernels/maxpool2d_zero/maxpool2d_zero.h"
 
 namespace egp::kernels {
 
@@ -48,20 +49,24 @@ using WeightedSumF16Params = WeightedSumParamsOf<uint16_t>;
 using WeightedSumFn = void (*)(const WeightedSumParams& params, float* out, int row_begin, int row_end);
 
 void weighted_sum_ref(const WeightedSumParams& params, float* out, int row_begin, int row_end);
-void weighted_sum_scalar(const WeightedSumParams& params, float* out, int row_begin, int row_end);
-void weighted_sum_avx2(const WeightedSumParams& params, float* out, int row_begin, int row_end);
-void weighted_sum_avx512(const WeightedSumParams& params, float* out, int row_begin, int row_end);
-void weighted_sum_neon(const WeightedSumParams& params, float* out, int row_begin, int row_end);
 
 // fp16 storage. The ref sums in double and rounds once; _neon_f16 (ARMv8.2 FP16) sums in half
 // FMA: within a few half ulps of the sum of |w_i * T_i(in_i)| (tests/kernels/f16_kernels_test.cc).
 using WeightedSumF16Fn = void (*)(const WeightedSumF16Params& params, uint16_t* out, int row_begin, int row_end);
-void weighted_sum_f16_ref(const WeightedSumF16Params& params, uint16_t* out, int row_begin, int row_end);
-void weighted_sum_f16_neon(const WeightedSumF16Params& params, uint16_t* out, int row_begin, int row_end);
+void weighted_sum_ref_f16(const WeightedSumF16Params& params, uint16_t* out, int row_begin, int row_end);
 
-struct MaxPoolParams;
 // A 3x3 s2 TF-SAME zero-padded max-pool (maxpool_is_same_3x3s2) as a one-input weighted sum with
 // weight 1 and no activation, which computes exactly the same values.
-WeightedSumParams maxpool_as_weighted_sum(const MaxPoolParams& params, const float* in);
+template <typename Element>
+WeightedSumParamsOf<Element> maxpool_as_weighted_sum(const MaxPoolParams& p, const Element* in) {
+  WeightedSumParamsOf<Element> w{};
+  w.out_h = p.out_h;
+  w.out_w = p.out_w;
+  w.channels = p.channels;
+  w.count = 1;
+  w.inputs[0] = {in, p.in_h, p.in_w, FuseTransform::kMaxPool3x3s2, 1.0f};
+  w.activation = Activation::kNone;
+  return w;
+}
 
 }  // namespace egp::kernels

@@ -67,7 +67,7 @@ void weighted_sum_ref(const WeightedSumParams& p, float* out, int row_begin, int
   weighted_sum_loop(p, out, row_begin, row_end);
 }
 
-void weighted_sum_f16_ref(const WeightedSumF16Params& p, uint16_t* out, int row_begin, int row_end) {
+void weighted_sum_ref_f16(const WeightedSumF16Params& p, uint16_t* out, int row_begin, int row_end) {
   weighted_sum_loop(p, out, row_begin, row_end);
 }
 

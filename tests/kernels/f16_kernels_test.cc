@@ -107,11 +107,11 @@ TEST_CASE("f16: swish, sigmoid and add at every edge length, over stitched range
     // The refs against the float refs on the widened halves.
     std::vector<float> f(n);
     fref.swish(fa.data(), f.data(), 0, n);
-    expect_halves(want_swish, f, 0.5, "swish_f16_ref vs swish_ref");
+    expect_halves(want_swish, f, 0.5, "swish_ref_f16 vs swish_ref");
     fref.sigmoid(fa.data(), f.data(), 0, n);
-    expect_halves(want_sigmoid, f, 0.5, "sigmoid_f16_ref vs sigmoid_ref");
+    expect_halves(want_sigmoid, f, 0.5, "sigmoid_ref_f16 vs sigmoid_ref");
     fref.add(fa.data(), fb.data(), f.data(), 0, n, kernels::Activation::kNone);
-    expect_halves(want_add, f, 0.5, "add_f16_ref vs add_ref");
+    expect_halves(want_add, f, 0.5, "add_ref_f16 vs add_ref");
     for (const HalfKernelTable* t : optimized_half_tables()) {
       INFO(t->name << " n=" << n);
       std::vector<uint16_t> got(n, 0x7e00);
@@ -182,9 +182,9 @@ TEST_CASE("f16: channel scale and global average pool for every edge channel cou
     ref.global_avg_pool(x.data(), pixels, c, want_mean.data(), 0, c);
     std::vector<float> f(n), fmean(static_cast<size_t>(c));
     fref.channel_scale(widen(x).data(), widen(s).data(), f.data(), c, 0, pixels);
-    expect_halves(want, f, 0.5, "channel_scale_f16_ref vs channel_scale_ref");
+    expect_halves(want, f, 0.5, "channel_scale_ref_f16 vs channel_scale_ref");
     fref.global_avg_pool(widen(x).data(), pixels, c, fmean.data(), 0, c);
-    expect_halves(want_mean, fmean, 0.5, "global_avg_pool_f16_ref vs global_avg_pool_ref");
+    expect_halves(want_mean, fmean, 0.5, "global_avg_pool_ref_f16 vs global_avg_pool_ref");
     for (const HalfKernelTable* t : optimized_half_tables()) {
       INFO(t->name << " channels " << c << " pixels " << pixels);
       std::vector<uint16_t> got(n, 0x7e00), mean(static_cast<size_t>(c), 0x7e00);
@@ -214,14 +214,14 @@ TEST_CASE("f16: zero-padded max-pool and nearest upsample on random shapes and r
     ref.maxpool2d_zero(mp, x.data(), want.data(), 0, mp.out_h);
     std::vector<float> f(out_n);
     fref.maxpool2d_zero(mp, widen(x).data(), f.data(), 0, mp.out_h);
-    expect_halves(want, f, 0, "maxpool2d_zero_f16_ref vs maxpool2d_zero_ref");
+    expect_halves(want, f, 0, "maxpool2d_zero_ref_f16 vs maxpool2d_zero_ref");
     const kernels::Upsample2xParams up{h, w, c, 2 * h, 2 * w};
     const size_t up_n = 4 * x.size();
     std::vector<uint16_t> want_up(up_n);
     ref.upsample2x_nearest(up, x.data(), want_up.data(), 0, up.out_h);
     std::vector<float> fup(up_n);
     fref.upsample2x_nearest(up, widen(x).data(), fup.data(), 0, up.out_h);
-    expect_halves(want_up, fup, 0, "upsample2x_nearest_f16_ref vs upsample2x_nearest_ref");
+    expect_halves(want_up, fup, 0, "upsample2x_nearest_ref_f16 vs upsample2x_nearest_ref");
     for (const HalfKernelTable* t : optimized_half_tables()) {
       INFO(t->name << " " << h << "x" << w << "x" << c << " k" << k << " s" << s);
       std::vector<uint16_t> got(out_n, 0x7e00), got_up(up_n, 0x7e00);
@@ -273,7 +273,7 @@ TEST_CASE("f16: the BiFPN weighted sum with every transform, 1 to 3 inputs") {
     ref.weighted_sum(p, want.data(), 0, oh);
     std::vector<float> f(n);
     fref.weighted_sum(fp, f.data(), 0, oh);
-    expect_halves(want, f, 0.5, "weighted_sum_f16_ref vs weighted_sum_ref");
+    expect_halves(want, f, 0.5, "weighted_sum_ref_f16 vs weighted_sum_ref");
     // sum_i |w_i| * T_i(|x_i|) >= sum_i |w_i * T_i(x_i)|: the scale of the half FMA rounding.
     ref.weighted_sum(bound_p, sum_abs.data(), 0, oh);
     std::vector<double> extra(n);

@@ -1,6 +1,7 @@
 // ISA detection, the kernel tables and EGP_FORCE_ISA.
 #include <cstdlib>
 #include <cstring>
+#include <vector>
 
 #include "kernels/isa.h"
 #include "kernels/kernel_table.h"
@@ -66,7 +67,22 @@ TEST_CASE("isa: kernel_table gives the requested ISA when available and scalar o
   check_complete(ref);
   CHECK(std::strcmp(ref.name, "ref") == 0);
   CHECK((ref.swish == &kernels::swish_ref));
-  CHECK((kernels::kernel_table(Isa::kScalar).swish == &kernels::swish_scalar));
+  CHECK(std::strcmp(kernels::kernel_table(Isa::kScalar).name, "scalar") == 0);
+  // The tables are generated from one list of (op, ISA): each available ISA must have its own
+  // build of every op, distinct from the reference's and from every other ISA's.
+  std::vector<const KernelTable*> tables = {&ref};
+  for (Isa isa : kernels::kAllIsas) {
+    if (kernels::isa_available(isa)) tables.push_back(&kernels::kernel_table(isa));
+  }
+  for (size_t i = 0; i < tables.size(); ++i) {
+    for (size_t j = i + 1; j < tables.size(); ++j) {
+      INFO(tables[i]->name << " vs " << tables[j]->name);
+      CHECK((tables[i]->swish != tables[j]->swish));
+      CHECK((tables[i]->add != tables[j]->add));
+      CHECK((tables[i]->weighted_sum != tables[j]->weighted_sum));
+      CHECK((tables[i]->strided_copy != tables[j]->strided_copy));
+    }
+  }
 }
 
 // Also run by ctest with EGP_FORCE_ISA=scalar|avx2|avx512|neon|bogus (tests/kernels/CMakeLists.txt).

@@ -10,7 +10,7 @@
 // the evaluation. The clamp keeps 2^n a normal number, so no overflow, no denormal scale.
 #pragma once
 
-namespace egp::kernels::internal {
+namespace egp::kernels::simd {
 
 constexpr float kExpLog2e = 0x1.715476p+0f;      // log2(e)
 constexpr float kExpMagicBias = 0x1.8000fep+23f;  // 1.5 * 2^23 + 127
@@ -31,13 +31,13 @@ constexpr float kExpArgMax = 88.0f;
 // also gives swish(-inf) = 0 instead of -inf * 0 = NaN.
 constexpr float kLogisticCutoff = -88.0f;
 
-}  // namespace egp::kernels::internal
+}  // namespace egp::kernels::simd
 
-namespace egp::kernels::internal {
+namespace egp::kernels::simd {
 
 // Special values as compile-time constants (ISA-flagged files avoid std:: inline functions, see
 // math_scalar.h).
 constexpr float kPosInf = __builtin_huge_valf();
 constexpr float kQuietNan = __builtin_nanf("");
 
-}  // namespace egp::kernels::internal
+}  // namespace egp::kernels::simd

@@ -1,10 +1,13 @@
+// The portable strided copy (memcpy for contiguous rows, a cache-blocked loop for 2-D
+// transposes), compiled per ISA like every op so each table has its own; it needs no SIMD
+// vocabulary (memory-bound: hand-written SIMD copies measured no faster).
 #include <cstring>
 
+#include "kernels/simd/simd.h"
 #include "kernels/strided_copy/strided_copy.h"
 
 namespace egp::kernels {
 namespace {
-
 // Tile edge of the blocked 2-D transpose: 32x32 elements in and out stay within L1.
 constexpr int64_t kTile = 32;
 
@@ -77,41 +80,9 @@ void copy_strided(const StridedCopyParams& p, const Element* src, Element* dst, 
 
 }  // namespace
 
-void strided_copy_scalar(const StridedCopyParams& p, const float* src, float* dst, int64_t begin, int64_t end) {
+void EGP_KERNEL(strided_copy)(const StridedCopyParams& p, const simd::Elem* src, simd::Elem* dst, int64_t begin,
+                              int64_t end) {
   copy_strided(p, src, dst, begin, end);
-}
-
-void strided_copy_f16_scalar(const StridedCopyParams& p, const uint16_t* src, uint16_t* dst, int64_t begin, int64_t end) {
-  copy_strided(p, src, dst, begin, end);
-}
-
-void coalesce_strided_copy(StridedCopyParams* p) {
-  StridedCopyParams out;
-  out.rank = 0;
-  for (int d = 0; d < p->rank; ++d) {
-    if (p->dims[d] == 1) continue;
-    if (out.rank > 0) {
-      const int o = out.rank - 1;
-      // Dimension o continues into d when stepping o once equals stepping d dims[d] times.
-      if (out.src_strides[o] == p->src_strides[d] * p->dims[d] && out.dst_strides[o] == p->dst_strides[d] * p->dims[d]) {
-        out.dims[o] *= p->dims[d];
-        out.src_strides[o] = p->src_strides[d];
-        out.dst_strides[o] = p->dst_strides[d];
-        continue;
-      }
-    }
-    out.dims[out.rank] = p->dims[d];
-    out.src_strides[out.rank] = p->src_strides[d];
-    out.dst_strides[out.rank] = p->dst_strides[d];
-    ++out.rank;
-  }
-  if (out.rank == 0) {  // a single element
-    out.rank = 1;
-    out.dims[0] = 1;
-    out.src_strides[0] = 1;
-    out.dst_strides[0] = 1;
-  }
-  *p = out;
 }
 
 }  // namespace egp::kernels

@@ -1,0 +1,122 @@
+// The one header an op's source includes: the vocabulary of the ISA this object is compiled for
+// (kernels/CMakeLists.txt compiles each op once per ISA with EGP_SIMD_ISA_<NAME> and that ISA's
+// flags), the name of the function it defines (EGP_KERNEL(add) is add_avx2 in the AVX2 object),
+// and the loops every op shares. Every ISA header has the same vocabulary:
+//   Elem, Vec, kWidth                     storage element, vector, lanes
+//   load/store(p[, Tail]), tail(n)         full and partial (n < kWidth lanes, the rest 0) vectors
+//   splat, zero, add, sub, mul, div, fma (a * b + c), max
+//   NanMask, nan_of, either, with_nan,     NaN tracking for pools where max() may drop a NaN
+//     kMaxPropagatesNan                     (empty types where it cannot)
+//   Acc, widen, add/sub on Acc, mean_of    sums wider than Elem (global_avg_pool)
+//   sigmoid, swish                         the activations (logistic.h, or the fp16 ones)
+#pragma once
+
+#include <cstddef>
+
+// One<Vec> and Four<Vec> hold x86 vectors, whose typedefs carry __may_alias__; as a template
+// argument that attribute is dropped (GCC warns), which is harmless: a pack is never used to
+// alias other memory. Only op sources include this header, so the setting stays in them.
+#pragma GCC diagnostic ignored "-Wignored-attributes"
+
+#if defined(EGP_SIMD_ISA_SCALAR)
+#include "kernels/simd/scalar.h"
+#include "kernels/simd/logistic.h"
+#define EGP_KERNEL(op) op##_scalar
+#elif defined(EGP_SIMD_ISA_AVX2)
+#include "kernels/simd/avx2.h"
+#include "kernels/simd/logistic.h"
+#define EGP_KERNEL(op) op##_avx2
+#elif defined(EGP_SIMD_ISA_AVX512)
+#include "kernels/simd/avx512.h"
+#include "kernels/simd/logistic.h"
+#define EGP_KERNEL(op) op##_avx512
+#elif defined(EGP_SIMD_ISA_NEON)
+#include "kernels/simd/neon.h"
+#include "kernels/simd/logistic.h"
+#define EGP_KERNEL(op) op##_neon
+#elif defined(EGP_SIMD_ISA_NEON_F16)
+#include "kernels/simd/neon_f16.h"
+#define EGP_KERNEL(op) op##_neon_f16
+#else
+#error "kernels/simd/simd.h: compile through kernels/CMakeLists.txt, which defines EGP_SIMD_ISA_<NAME>"
+#endif
+
+namespace egp::kernels::simd {
+namespace {
+
+inline Vec activate(Vec x, bool swish_it) { return swish_it ? swish(x) : x; }
+
+// y[i] = F(x[i]) for i < n, four independent vectors per step (the exp/divide chain is long;
+// one vector at a time is latency-bound), then one, then a partial one. In place allowed.
+template <Vec (*F)(Vec)>
+inline void map(const Elem* x, Elem* y, size_t n) {
+  size_t i = 0;
+  for (; i + 4 * kWidth <= n; i += 4 * kWidth) {
+    const Vec a = load(x + i), b = load(x + i + kWidth), c = load(x + i + 2 * kWidth), d = load(x + i + 3 * kWidth);
+    store(y + i, F(a));
+    store(y + i + kWidth, F(b));
+    store(y + i + 2 * kWidth, F(c));
+    store(y + i + 3 * kWidth, F(d));
+  }
+  for (; i + kWidth <= n; i += kWidth) store(y + i, F(load(x + i)));
+  if (i < n) store(y + i, F(load(x + i, tail(n - i))), tail(n - i));
+}
+
+// One or four vectors of channels that an op walks together, with named members: GCC keeps a
+// runtime-indexed array of vectors on the stack, named fields in registers.
+template <class T>
+struct One {
+  T a;
+};
+template <class T>
+struct Four {
+  T a, b, c, d;
+};
+template <template <class> class Pack>
+inline constexpr size_t kPackWidth = sizeof(Pack<char>) * kWidth;  // channels per pack
+
+// f applied member by member: (Pack<T>, Pack<U>) -> Pack<f's result>.
+template <class T, class U, class F>
+inline auto zip(One<T> x, One<U> y, F f) -> One<decltype(f(x.a, y.a))> {
+  return {f(x.a, y.a)};
+}
+template <class T, class U, class F>
+inline auto zip(Four<T> x, Four<U> y, F f) -> Four<decltype(f(x.a, y.a))> {
+  return {f(x.a, y.a), f(x.b, y.b), f(x.c, y.c), f(x.d, y.d)};
+}
+template <template <class> class Pack, class T>
+inline Pack<T> broadcast(T v) {
+  if constexpr (sizeof(Pack<char>) == 4) {
+    return {v, v, v, v};
+  } else {
+    return {v};
+  }
+}
+
+// Full packs, or a One whose vector is partial (`t`) when `kPartial`.
+template <template <class> class Pack, bool kPartial = false>
+inline Pack<Vec> load_pack(const Elem* p, Tail t) {
+  if constexpr (sizeof(Pack<char>) == 4) {
+    return {load(p), load(p + kWidth), load(p + 2 * kWidth), load(p + 3 * kWidth)};
+  } else if constexpr (kPartial) {
+    return {load(p, t)};
+  } else {
+    return {load(p)};
+  }
+}
+template <bool kPartial = false, template <class> class Pack>
+inline void store_pack(Elem* p, Pack<Vec> v, Tail t) {
+  if constexpr (sizeof(Pack<char>) == 4) {
+    store(p, v.a);
+    store(p + kWidth, v.b);
+    store(p + 2 * kWidth, v.c);
+    store(p + 3 * kWidth, v.d);
+  } else if constexpr (kPartial) {
+    store(p, v.a, t);
+  } else {
+    store(p, v.a);
+  }
+}
+
+}  // namespace
+}  // namespace egp::kernels::simd
