@@ -8,7 +8,7 @@
 set(EGP_KERNEL_OPS
   add
   channel_scale
-  global_avg_pool
+  global_average_pool
   maxpool2d_zero
   sigmoid
   strided_copy

@@ -1,6 +1,6 @@
-// Instruction-set selection for the hand-written kernels. Every kernel has a scalar build; the
-// x86-64 build adds AVX2+FMA and AVX-512F twins, the aarch64 build a NEON twin. Which ones may run
-// is decided at run time from cpuinfo.
+// Instruction-set selection for the hand-written kernels. Every op has a scalar build; the
+// x86-64 build adds AVX2+FMA and AVX-512F builds, the aarch64 build NEON and NEON FP16 ones
+// (kernels/CMakeLists.txt). Which ones may run is decided at run time from cpuinfo.
 #pragma once
 
 namespace egp::kernels {

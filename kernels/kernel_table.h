@@ -4,7 +4,7 @@
 
 #include "kernels/add/add.h"
 #include "kernels/channel_scale/channel_scale.h"
-#include "kernels/global_avg_pool/global_avg_pool.h"
+#include "kernels/global_average_pool/global_average_pool.h"
 #include "kernels/isa.h"
 #include "kernels/maxpool2d_zero/maxpool2d_zero.h"
 #include "kernels/sigmoid/sigmoid.h"
@@ -22,7 +22,7 @@ struct KernelTable {
   SigmoidFn sigmoid;
   AddFn add;
   ChannelScaleFn channel_scale;
-  GlobalAvgPoolFn global_avg_pool;
+  GlobalAveragePoolFn global_average_pool;
   MaxPool2dZeroFn maxpool2d_zero;
   Upsample2xNearestFn upsample2x_nearest;
   WeightedSumFn weighted_sum;
@@ -36,7 +36,7 @@ struct HalfKernelTable {
   SigmoidF16Fn sigmoid;
   AddF16Fn add;
   ChannelScaleF16Fn channel_scale;
-  GlobalAvgPoolF16Fn global_avg_pool;
+  GlobalAveragePoolF16Fn global_average_pool;
   MaxPool2dZeroF16Fn maxpool2d_zero;
   Upsample2xNearestF16Fn upsample2x_nearest;
   WeightedSumF16Fn weighted_sum;

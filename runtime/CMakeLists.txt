@@ -42,6 +42,7 @@ add_library(egp_runtime STATIC
   ops/xnn_convolution.cc
   ops/output_convolution_f32.cc
   ops/pooling_ops.cc
+  ops/upsample_op.cc
   ops/elementwise_ops.cc
   ops/weighted_sum_op.cc
   ops/copy_op.cc)

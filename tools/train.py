@@ -75,6 +75,10 @@ def parse_args(argv):
     p.add_argument("--frozen-bn", action="store_true",
                    help="BatchNorm uses its running statistics (eval mode) while its scale and shift train: "
                         "fine-tuning at batch 16, where the 1x1 P7 level's batch statistics are noise")
+    p.add_argument("--adapt-bn-frames", type=int, default=0,
+                   help="before training, re-estimate every BatchNorm's running statistics on this many "
+                        "training frames at --size, keeping its scale and shift (moving a 128 model to 256: "
+                        "each level's statistics change with the input size)")
     p.add_argument("--resume", action="store_true")
     p.add_argument("--restart-schedule", action="store_true",
                    help="with --resume: a new warm-up and cosine over this run's --budget-minutes (a warm restart)")
@@ -104,6 +108,22 @@ def learning_rate(args, step, elapsed_s):
     warm = min(1.0, (step + 1) / max(1, args.warmup))
     progress = min(1.0, elapsed_s / (60.0 * args.budget_minutes))
     return args.lr * warm * (LR_FLOOR + (1 - LR_FLOOR) * 0.5 * (1 + math.cos(math.pi * progress)))
+
+
+@torch.no_grad()
+def adapt_batch_norm(model, data, frames, batch=16):
+    """Running statistics of each BatchNorm from `frames` frames of `data` (a cumulative average);
+    the affine parameters stay, so each layer's output keeps the distribution it was trained for."""
+    norms = [m for m in model.modules() if isinstance(m, torch.nn.BatchNorm2d)]
+    momenta = [m.momentum for m in norms]
+    for m in norms:
+        m.reset_running_stats()
+        m.momentum = None
+    model.train()
+    for start in range(0, frames, batch):
+        model(torch.stack([data[i]["image"] for i in range(start, min(frames, start + batch))]))
+    for m, momentum in zip(norms, momenta):
+        m.momentum = momentum
 
 
 def save(path, model, optimizer, state):
@@ -139,13 +159,18 @@ def main(argv=None):
     # Each (re)start with its arguments, so the provenance says what changed when.
     state["runs"].append({"from_step": state["step"], "args": state["args"]})
     losses.WEIGHTS["rotation"] = args.rotation_weight
+    points = torch.tensor(drill_mesh.metric_points(), dtype=torch.float32)
+    data = SyntheticDrillFrames(args.seed, args.size)
+    if args.adapt_bn_frames and not resuming:
+        # Frames from the far end of the split, which the run itself does not reach.
+        adapt_batch_norm(model, SyntheticDrillFrames(args.seed + 10 ** 6, args.size), args.adapt_bn_frames)
+        print(f"BatchNorm statistics re-estimated on {args.adapt_bn_frames} frames at {args.size}", flush=True)
+    model.classifier.emit_logits = True
     model.train()
     if args.frozen_bn:
         for m in model.modules():
             if isinstance(m, torch.nn.BatchNorm2d):
                 m.eval()
-    points = torch.tensor(drill_mesh.metric_points(), dtype=torch.float32)
-    data = SyntheticDrillFrames(args.seed, args.size)
     sampler = range(state["step"] * args.batch, 10 ** 9)
     loader = torch.utils.data.DataLoader(data, batch_size=args.batch, sampler=sampler, num_workers=args.workers,
                                          worker_init_fn=worker_init, prefetch_factor=4 if args.workers else 2,

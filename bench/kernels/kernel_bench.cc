@@ -81,8 +81,8 @@ std::vector<Case> make_cases() {
     const float* s = tensor(c, 7);
     float* y = tensor(pixels * c, 8);
     float* pooled = tensor(c, 9);
-    cases.push_back({"global_avg_pool/128x128x96", pixels * c * sizeof(float),
-                     [=](const KernelTable& t) { t.global_avg_pool(x, pixels, c, pooled, 0, c); }});
+    cases.push_back({"global_average_pool/128x128x96", pixels * c * sizeof(float),
+                     [=](const KernelTable& t) { t.global_average_pool(x, pixels, c, pooled, 0, c); }});
     cases.push_back({"channel_scale/128x128x96", 2 * pixels * c * sizeof(float),
                      [=](const KernelTable& t) { t.channel_scale(x, s, y, c, 0, pixels); }});
   }

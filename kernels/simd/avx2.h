@@ -65,7 +65,7 @@ inline Vec zero_below(Vec y, Vec x, float cutoff) {
   return _mm256_andnot_ps(_mm256_cmp_ps(x, _mm256_set1_ps(cutoff), _CMP_LT_OQ), y);
 }
 
-// Sums that need more range or precision than Elem (global_avg_pool): float here already.
+// Sums that need more range or precision than Elem (global_average_pool): float here already.
 using Acc = Vec;
 inline Acc widen(Vec v) { return v; }
 inline Vec mean_of(Acc sum, float count) { return _mm256_div_ps(sum, _mm256_set1_ps(count)); }

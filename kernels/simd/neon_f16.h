@@ -1,6 +1,6 @@
 // The SIMD vocabulary on ARMv8.2 FP16 NEON: storage is IEEE half bits (uint16_t), 8 half lanes
 // per vector, and all arithmetic, the activations' exp included, runs in half (the point of fp16:
-// half the instructions of the fp32 build per element). Sums that need range (global_avg_pool)
+// half the instructions of the fp32 build per element). Sums that need range (global_average_pool)
 // widen to fp32. Included only through simd.h, by sources built with +fp16 that only run where
 // fp16_arithmetic_available(); anonymous namespace as in avx2.h.
 #pragma once

@@ -7,7 +7,7 @@
 //   splat, zero, add, sub, mul, div, fma (a * b + c), max
 //   NanMask, nan_of, either, with_nan,     NaN tracking for pools where max() may drop a NaN
 //     kMaxPropagatesNan                     (empty types where it cannot)
-//   Acc, widen, add/sub on Acc, mean_of    sums wider than Elem (global_avg_pool)
+//   Acc, widen, add/sub on Acc, mean_of    sums wider than Elem (global_average_pool)
 //   sigmoid, swish                         the activations (logistic.h, or the fp16 ones)
 #pragma once
 

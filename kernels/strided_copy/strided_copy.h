@@ -29,8 +29,6 @@ using StridedCopyF16Fn = void (*)(const StridedCopyParams& params, const uint16_
                                   int64_t end);
 
 void strided_copy_ref(const StridedCopyParams& params, const float* src, float* dst, int64_t begin, int64_t end);
-// Memory-bound: the scalar twin (memcpy for contiguous rows, a cache-blocked loop for 2-D
-// transposes) is what every ISA table uses; SIMD twins measured no faster.
 void strided_copy_ref_f16(const StridedCopyParams& params, const uint16_t* src, uint16_t* dst, int64_t begin,
                           int64_t end);
 

@@ -1,5 +1,5 @@
-// Spatial ops: MaxPool2D (zero-padded, ours; -inf padded, XNNPACK's), GlobalAveragePool and
-// nearest 2x Upsample. Row-parallel over the pool.
+// Pooling ops: MaxPool2D (zero-padded, ours, row-parallel; -inf padded, XNNPACK's) and
+// GlobalAveragePool.
 #include <xnnpack.h>
 
 #include <algorithm>
@@ -8,48 +8,11 @@
 
 #include "kernels/half.h"
 #include "runtime/ops/op_factories.h"
+#include "runtime/ops/row_parallel_op.h"
 #include "runtime/ops/xnn_convolution.h"
 
 namespace egp {
 namespace {
-
-// Output rows per parallel tile for the spatial kernels: small maps still split across threads.
-constexpr size_t kRowTile = 2;
-
-// A kernel that writes output rows [begin, end) given its params: split by rows over the pool.
-// Element is float (kernels::KernelTable) or uint16_t halves (kernels::HalfKernelTable).
-template <typename Params, typename Element>
-using RowKernelFn = void (*)(const Params&, const Element*, Element*, int, int);
-
-template <typename Params, typename Element, typename Table, RowKernelFn<Params, Element> Table::*Kernel>
-class RowParallelOp final : public PreparedOp {
- public:
-  RowParallelOp(const Params& p, const Element* in, Element* out, const Table* k) : p_(p), in_(in), out_(out), k_(k) {}
-  Status run(pthreadpool_t pool) override {
-    parallel_for(pool, static_cast<size_t>(p_.out_h), kRowTile, tile, this);
-    return Status();
-  }
-
- private:
-  static void tile(void* self, size_t begin, size_t count) {
-    auto* op = static_cast<RowParallelOp*>(self);
-    (op->k_->*Kernel)(op->p_, op->in_, op->out_, static_cast<int>(begin), static_cast<int>(begin + count));
-  }
-  Params p_;
-  const Element* in_;
-  Element* out_;
-  const Table* k_;
-};
-
-// Creates the float or the half twin of a row-parallel op for ctx's precision.
-template <typename Params, RowKernelFn<Params, float> kernels::KernelTable::*Kernel,
-          RowKernelFn<Params, uint16_t> kernels::HalfKernelTable::*HalfKernel>
-std::unique_ptr<PreparedOp> make_row_parallel(const OpContext& ctx, const Params& p) {
-  if (ctx.half)
-    return std::make_unique<RowParallelOp<Params, uint16_t, kernels::HalfKernelTable, HalfKernel>>(
-        p, ctx.input_half(0), ctx.output_half(), ctx.half_kernels);
-  return std::make_unique<RowParallelOp<Params, float, kernels::KernelTable, Kernel>>(p, ctx.input(0), ctx.output(), ctx.kernels);
-}
 
 class XnnRunOp final : public PreparedOp {
  public:
@@ -82,7 +45,7 @@ class GlobalAveragePoolOp final : public PreparedOp {
   }
   Status run(pthreadpool_t pool) override {
     if (chunks_ == 1) {
-      k_->global_avg_pool(in_, pixels_, channels_, out_, 0, channels_);
+      k_->global_average_pool(in_, pixels_, channels_, out_, 0, channels_);
       return Status();
     }
     parallel_for(pool, chunks_, 1, chunk_means, this);
@@ -101,7 +64,7 @@ class GlobalAveragePoolOp final : public PreparedOp {
     auto* p = static_cast<GlobalAveragePoolOp*>(self);
     const size_t c_count = static_cast<size_t>(p->channels_);
     for (size_t k = begin; k < begin + count; ++k)
-      p->k_->global_avg_pool(p->in_ + k * p->chunk_pixels_ * c_count, p->pixels_in(k), p->channels_,
+      p->k_->global_average_pool(p->in_ + k * p->chunk_pixels_ * c_count, p->pixels_in(k), p->channels_,
                              p->means_.data() + k * c_count, 0, p->channels_);
   }
   const Element* in_;
@@ -164,15 +127,6 @@ Status create_global_average_pool_op(const OpContext& ctx, std::unique_ptr<Prepa
     *out = std::make_unique<GlobalAveragePoolOp<float, kernels::KernelTable>>(ctx.input(0), pixels, tensor_dim(in, 3),
                                                                              ctx.output(), ctx.kernels);
   }
-  return Status();
-}
-
-Status create_upsample_op(const OpContext& ctx, std::unique_ptr<PreparedOp>* out) {
-  const fb::Tensor& in = ctx.input_tensor(0);
-  const fb::Tensor& o = ctx.output_tensor();
-  const kernels::Upsample2xParams p{tensor_dim(in, 1), tensor_dim(in, 2), tensor_dim(in, 3), tensor_dim(o, 1), tensor_dim(o, 2)};
-  *out = make_row_parallel<kernels::Upsample2xParams, &kernels::KernelTable::upsample2x_nearest,
-                           &kernels::HalfKernelTable::upsample2x_nearest>(ctx, p);
   return Status();
 }
 

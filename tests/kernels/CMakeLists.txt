@@ -4,11 +4,10 @@ add_executable(egp_kernel_tests
   isa_test.cc
   add_test.cc
   channel_scale_test.cc
-  global_avg_pool_test.cc
+  global_average_pool_test.cc
   maxpool2d_zero_test.cc
-  sigmoid_test.cc
+  logistic_test.cc
   strided_copy_test.cc
-  swish_test.cc
   upsample2x_nearest_test.cc
   weighted_sum_test.cc
   f16_kernels_test.cc

@@ -87,7 +87,7 @@ TEST_CASE("f16: the table in use is the NEON FP16 one exactly where the CPU has 
   CHECK_FALSE(kernels::fp16_arithmetic_available());
 #endif
   for (const HalfKernelTable* t : {&best, &kernels::half_reference_kernel_table()}) {
-    CHECK((t->swish && t->sigmoid && t->add && t->channel_scale && t->global_avg_pool && t->maxpool2d_zero &&
+    CHECK((t->swish && t->sigmoid && t->add && t->channel_scale && t->global_average_pool && t->maxpool2d_zero &&
            t->upsample2x_nearest && t->weighted_sum && t->strided_copy));
   }
 }
@@ -179,22 +179,22 @@ TEST_CASE("f16: channel scale and global average pool for every edge channel cou
     const std::vector<uint16_t> x = random_halves(rng, n), s = random_halves(rng, static_cast<size_t>(c), 0.0f, 1.0f);
     std::vector<uint16_t> want(n), want_mean(static_cast<size_t>(c));
     ref.channel_scale(x.data(), s.data(), want.data(), c, 0, pixels);
-    ref.global_avg_pool(x.data(), pixels, c, want_mean.data(), 0, c);
+    ref.global_average_pool(x.data(), pixels, c, want_mean.data(), 0, c);
     std::vector<float> f(n), fmean(static_cast<size_t>(c));
     fref.channel_scale(widen(x).data(), widen(s).data(), f.data(), c, 0, pixels);
     expect_halves(want, f, 0.5, "channel_scale_ref_f16 vs channel_scale_ref");
-    fref.global_avg_pool(widen(x).data(), pixels, c, fmean.data(), 0, c);
-    expect_halves(want_mean, fmean, 0.5, "global_avg_pool_ref_f16 vs global_avg_pool_ref");
+    fref.global_average_pool(widen(x).data(), pixels, c, fmean.data(), 0, c);
+    expect_halves(want_mean, fmean, 0.5, "global_average_pool_ref_f16 vs global_average_pool_ref");
     for (const HalfKernelTable* t : optimized_half_tables()) {
       INFO(t->name << " channels " << c << " pixels " << pixels);
       std::vector<uint16_t> got(n, 0x7e00), mean(static_cast<size_t>(c), 0x7e00);
       for_random_ranges(rng, pixels, [&](size_t lo, size_t hi) { t->channel_scale(x.data(), s.data(), got.data(), c, lo, hi); });
       expect_halves(got, widen(want), 0, "channel_scale");
       for_random_ranges(rng, static_cast<size_t>(c), [&](size_t lo, size_t hi) {
-        t->global_avg_pool(x.data(), pixels, c, mean.data(), static_cast<int>(lo), static_cast<int>(hi));
+        t->global_average_pool(x.data(), pixels, c, mean.data(), static_cast<int>(lo), static_cast<int>(hi));
       });
       // The fp32 sum of up to 70 halves in [-6, 6] may cancel: a floor of 1e-6 on top of 1 ulp.
-      expect_halves(mean, widen(want_mean), 1, "global_avg_pool", std::vector<double>(static_cast<size_t>(c), 1e-6));
+      expect_halves(mean, widen(want_mean), 1, "global_average_pool", std::vector<double>(static_cast<size_t>(c), 1e-6));
     }
   }
 }

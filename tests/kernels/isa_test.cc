@@ -20,7 +20,7 @@ void check_complete(const KernelTable& t) {
   CHECK((t.sigmoid != nullptr));
   CHECK((t.add != nullptr));
   CHECK((t.channel_scale != nullptr));
-  CHECK((t.global_avg_pool != nullptr));
+  CHECK((t.global_average_pool != nullptr));
   CHECK((t.maxpool2d_zero != nullptr));
   CHECK((t.upsample2x_nearest != nullptr));
   CHECK((t.weighted_sum != nullptr));

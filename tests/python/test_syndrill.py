@@ -208,6 +208,16 @@ class TargetsAndDecodingTest(unittest.TestCase):
                                    torch.tensor(drill_mesh.metric_points(), dtype=torch.float32))
         self.assertGreater(float(parts["rotation"]), 0.05)
 
+    def test_a_saturated_negative_still_gets_a_gradient(self):
+        # Logit 40 is a score of exactly 1.0 in float32: the loss must still push it down.
+        logits = torch.tensor([[40.0, -3.0, 0.0]], requires_grad=True)
+        state = torch.tensor([[0, 1, -1]])
+        loss = losses.focal_loss(logits, state)
+        loss.backward()
+        self.assertTrue(math.isfinite(float(loss)))
+        self.assertGreater(float(logits.grad[0, 0]), 0.1)   # pushes the false positive down
+        self.assertLess(float(logits.grad[0, 1]), 0.0)      # pulls the positive up
+        self.assertEqual(float(logits.grad[0, 2]), 0.0)     # ignored anchor
 
     def test_a_batch_without_a_drill_has_finite_losses(self):
         image, label = next(f[1:] for f in frames_where(7, "train", lambda l: not l["present"], 1))
@@ -217,7 +227,7 @@ class TargetsAndDecodingTest(unittest.TestCase):
         outputs = (None, torch.zeros(1, n, 4), torch.full((1, n, 1), 0.3), torch.zeros(1, n, 3), torch.zeros(1, n, 3),
                    torch.zeros(1, n, 63))
         parts = losses.pose_losses(outputs, example, torch.tensor(drill_mesh.metric_points(), dtype=torch.float32))
-        self.assertGreater(float(parts["class"]), 0.0)  # every anchor is a negative that scored 0.3
+        self.assertGreater(float(parts["class"]), 0.0)  # every anchor is a negative with logit 0.3
         for key in ("box", "rotation", "rotation_vector", "translation", "hand"):
             self.assertEqual(float(parts[key]), 0.0, key)
         self.assertTrue(math.isfinite(float(parts["total"])))

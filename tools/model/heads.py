@@ -62,10 +62,12 @@ class BoxHead(HeadTrunk):
 
 
 class ClassHead(HeadTrunk):
-    """`classification`: sigmoid score per anchor and class."""
+    """`classification`: sigmoid score per anchor and class; the logits instead while `emit_logits`
+    is set (training: a focal loss on the clamped sigmoid gives a saturated anchor no gradient)."""
 
     def __init__(self, channels):
         super().__init__(channels)
+        self.emit_logits = False
         self.header = SeparableConvBlock(channels, NUM_ANCHORS * NUM_CLASSES, norm=False)
 
     def predict_level(self, feat):
@@ -75,7 +77,8 @@ class ClassHead(HeadTrunk):
         return x.contiguous().view(x.shape[0], -1, NUM_CLASSES)
 
     def forward(self, features):
-        return torch.sigmoid(super().forward(features))
+        logits = super().forward(features)
+        return logits if self.emit_logits else torch.sigmoid(logits)
 
 
 class RotationHead(HeadTrunk):

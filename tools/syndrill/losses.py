@@ -28,14 +28,16 @@ def rodrigues(vectors):
     return eye + s * K + (1 - c) * (K @ K)
 
 
-def focal_loss(scores, state):
-    """scores (B, N) after sigmoid; state (B, N) 1/0/-1."""
-    p = scores.clamp(1e-6, 1 - 1e-6)
+def focal_loss(logits, state):
+    """logits (B, N) before the sigmoid; state (B, N) 1/0/-1. The cross-entropy comes from the
+    logits, so an anchor whose score rounds to 0 or 1 still gets its gradient."""
     positive = (state == 1).float()
     valid = (state >= 0).float()
+    p = torch.sigmoid(logits)
     pt = torch.where(positive > 0, p, 1 - p)
     alpha = torch.where(positive > 0, torch.full_like(p, FOCAL_ALPHA), torch.full_like(p, 1 - FOCAL_ALPHA))
-    loss = -alpha * (1 - pt) ** FOCAL_GAMMA * torch.log(pt)
+    cross_entropy = torch.nn.functional.binary_cross_entropy_with_logits(logits, positive, reduction="none")
+    loss = alpha * (1 - pt) ** FOCAL_GAMMA * cross_entropy
     return (loss * valid).sum() / positive.sum().clamp_min(1.0)
 
 
@@ -51,12 +53,13 @@ def mean_over_positives(per_anchor):
 
 
 def pose_losses(outputs, batch, points_mm):
-    """outputs: the network's (features, regression, classification, rotation, translation, hand);
+    """outputs: the network's (features, regression, classification logits, rotation, translation,
+    hand), the logits from `model.classifier.emit_logits = True`;
     batch: dict of tensors from the data loader (see train.py). Returns a dict of scalar losses."""
-    _, regression, classification, rotation, translation, hand = outputs
+    _, regression, class_logits, rotation, translation, hand = outputs
     state = batch["state"]
     pos_b, pos_a = torch.nonzero(state == 1, as_tuple=True)
-    losses = {"class": focal_loss(classification[..., 0], state)}
+    losses = {"class": focal_loss(class_logits[..., 0], state)}
     losses["box"] = mean_over_positives(smooth_l1(regression[pos_b, pos_a] - batch["box_targets"][pos_b, pos_a],
                                                   BOX_BETA).sum(1))
     R_pred = rodrigues(math.pi * rotation[pos_b, pos_a])

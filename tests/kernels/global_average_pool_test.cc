@@ -1,4 +1,4 @@
-// global_avg_pool: every available ISA against global_avg_pool_ref (double accumulation).
+// global_average_pool: every available ISA against global_average_pool_ref (double accumulation).
 // Tolerance: |got - ref| <= 5e-7 * mean_p |x[p, c]| + 2e-7 * |ref| (blocked float sums with a
 // compensated total over up to 128 x 128 pixels; the bound is relative to the magnitude summed,
 // not to the mean, which may cancel to ~0).
@@ -15,9 +15,9 @@ using kernels::KernelTable;
 
 void check_pool(const KernelTable& t, const std::vector<float>& x, size_t pixels, int c, int c_begin, int c_end) {
   GuardedBuffer gx(x), out(static_cast<size_t>(c));
-  t.global_avg_pool(gx.data(), pixels, c, out.data(), c_begin, c_end);
+  t.global_average_pool(gx.data(), pixels, c, out.data(), c_begin, c_end);
   std::vector<float> want(static_cast<size_t>(c), GuardedBuffer::kSentinel);
-  kernels::global_avg_pool_ref(x.data(), pixels, c, want.data(), c_begin, c_end);
+  kernels::global_average_pool_ref(x.data(), pixels, c, want.data(), c_begin, c_end);
   for (int ch = 0; ch < c; ++ch) {
     double mean_abs = 0.0;
     for (size_t p = 0; p < pixels; ++p) mean_abs += std::fabs(x[p * static_cast<size_t>(c) + static_cast<size_t>(ch)]);
@@ -25,11 +25,11 @@ void check_pool(const KernelTable& t, const std::vector<float>& x, size_t pixels
     const bool inside = ch >= c_begin && ch < c_end;
     const Tolerance tol = inside ? Tolerance{5e-7 * mean_abs, 2e-7} : kExact;
     INFO("channel " << ch << " of " << c << ", pixels " << pixels << ", range [" << c_begin << ", " << c_end << ")");
-    expect_close(&out[static_cast<size_t>(ch)], &want[static_cast<size_t>(ch)], 1, tol, "global_avg_pool");
+    expect_close(&out[static_cast<size_t>(ch)], &want[static_cast<size_t>(ch)], 1, tol, "global_average_pool");
   }
 }
 
-TEST_CASE("global_avg_pool: every ISA matches the reference for edge channel and pixel counts") {
+TEST_CASE("global_average_pool: every ISA matches the reference for edge channel and pixel counts") {
   auto rng = make_rng(401);
   for (const KernelTable* t : available_tables()) {
     INFO("isa " << std::string(t->name));
@@ -42,7 +42,7 @@ TEST_CASE("global_avg_pool: every ISA matches the reference for edge channel and
   }
 }
 
-TEST_CASE("global_avg_pool: channel ranges and the network's SE shapes") {
+TEST_CASE("global_average_pool: channel ranges and the network's SE shapes") {
   auto rng = make_rng(402);
   struct Shape {
     size_t pixels;
@@ -61,23 +61,23 @@ TEST_CASE("global_avg_pool: channel ranges and the network's SE shapes") {
   }
 }
 
-TEST_CASE("global_avg_pool: a non-negative input keeps full relative accuracy") {
+TEST_CASE("global_average_pool: a non-negative input keeps full relative accuracy") {
   // Swish outputs are mostly positive: here the tolerance is relative to the mean itself.
   auto rng = make_rng(403);
   const size_t pixels = 128 * 128;
   const int c = 33;
   const std::vector<float> x = random_floats(rng, pixels * c, 0.0f, 5.0f);
   std::vector<float> want(c);
-  kernels::global_avg_pool_ref(x.data(), pixels, c, want.data(), 0, c);
+  kernels::global_average_pool_ref(x.data(), pixels, c, want.data(), 0, c);
   for (const KernelTable* t : available_tables()) {
     INFO("isa " << std::string(t->name));
     GuardedBuffer gx(x), out(c);
-    t->global_avg_pool(gx.data(), pixels, c, out.data(), 0, c);
-    expect_close(out.data(), want.data(), c, Tolerance{0.0, 3e-7}, "global_avg_pool positive");
+    t->global_average_pool(gx.data(), pixels, c, out.data(), 0, c);
+    expect_close(out.data(), want.data(), c, Tolerance{0.0, 3e-7}, "global_average_pool positive");
   }
 }
 
-TEST_CASE("global_avg_pool: NaN and infinity propagate") {
+TEST_CASE("global_average_pool: NaN and infinity propagate") {
   const float inf = std::numeric_limits<float>::infinity();
   const int c = 19;
   const size_t pixels = 5;
@@ -89,7 +89,7 @@ TEST_CASE("global_avg_pool: NaN and infinity propagate") {
   for (const KernelTable* t : available_tables()) {
     INFO("isa " << std::string(t->name));
     GuardedBuffer gx(x), out(c);
-    t->global_avg_pool(gx.data(), pixels, c, out.data(), 0, c);
+    t->global_average_pool(gx.data(), pixels, c, out.data(), 0, c);
     CHECK(std::isnan(out[0]));
     CHECK(out[17] == inf);
     CHECK(std::isnan(out[18]));

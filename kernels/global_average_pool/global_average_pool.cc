@@ -3,7 +3,7 @@
 // block of kPixelBlock pixels is summed into two partial sums (even / odd pixels) and the block
 // sums are added to the total with Kahan compensation, so the error does not grow with h * w.
 // Sums are Acc (float; fp32 for the fp16 build, whose halves would lose the small terms).
-#include "kernels/global_avg_pool/global_avg_pool.h"
+#include "kernels/global_average_pool/global_average_pool.h"
 #include "kernels/simd/simd.h"
 
 namespace egp::kernels {
@@ -58,7 +58,7 @@ void pool_slice(const Elem* x, size_t pixels, size_t c_count, Elem* out, Tail t 
 
 }  // namespace
 
-void EGP_KERNEL(global_avg_pool)(const Elem* x, size_t pixels, int channels, Elem* out, int channel_begin,
+void EGP_KERNEL(global_average_pool)(const Elem* x, size_t pixels, int channels, Elem* out, int channel_begin,
                                  int channel_end) {
   const size_t c_count = static_cast<size_t>(channels);
   size_t c = static_cast<size_t>(channel_begin);

@@ -1,5 +1,5 @@
 // Reference twins: the spec. Double accumulation.
-#include "kernels/global_avg_pool/global_avg_pool.h"
+#include "kernels/global_average_pool/global_average_pool.h"
 #include "kernels/half.h"
 
 namespace egp::kernels {
@@ -17,12 +17,12 @@ void pool_loop(const Element* x, size_t pixels, int channels, Element* out, int 
 
 }  // namespace
 
-void global_avg_pool_ref(const float* x, size_t pixels, int channels, float* out, int channel_begin,
+void global_average_pool_ref(const float* x, size_t pixels, int channels, float* out, int channel_begin,
                          int channel_end) {
   pool_loop(x, pixels, channels, out, channel_begin, channel_end);
 }
 
-void global_avg_pool_ref_f16(const uint16_t* x, size_t pixels, int channels, uint16_t* out, int channel_begin,
+void global_average_pool_ref_f16(const uint16_t* x, size_t pixels, int channels, uint16_t* out, int channel_begin,
                              int channel_end) {
   pool_loop(x, pixels, channels, out, channel_begin, channel_end);
 }
