@@ -1,4 +1,6 @@
 // Shape helpers of the max-pool (plain code, compiled once).
+#include <algorithm>
+
 #include "kernels/maxpool2d_zero/maxpool2d_zero.h"
 
 namespace egp::kernels {
@@ -27,19 +29,12 @@ int same_pad_before(int in_size, int out_size, int kernel, int stride) {
 
 MaxPoolParams maxpool_params_same(int in_h, int in_w, int channels, int kernel_h, int kernel_w, int stride_h,
                                   int stride_w) {
-  MaxPoolParams p{};
-  p.in_h = in_h;
-  p.in_w = in_w;
-  p.channels = channels;
-  p.kernel_h = kernel_h;
-  p.kernel_w = kernel_w;
-  p.stride_h = stride_h;
-  p.stride_w = stride_w;
-  p.out_h = (in_h + stride_h - 1) / stride_h;
-  p.out_w = (in_w + stride_w - 1) / stride_w;
-  p.pad_top = same_pad_before(in_h, p.out_h, kernel_h, stride_h);
-  p.pad_left = same_pad_before(in_w, p.out_w, kernel_w, stride_w);
-  return p;
+  const int out_h = (in_h + stride_h - 1) / stride_h;
+  const int out_w = (in_w + stride_w - 1) / stride_w;
+  const int pad_h = std::max((out_h - 1) * stride_h + kernel_h - in_h, 0);
+  const int pad_w = std::max((out_w - 1) * stride_w + kernel_w - in_w, 0);
+  return maxpool_params_explicit(in_h, in_w, channels, kernel_h, kernel_w, stride_h, stride_w, pad_h / 2, pad_w / 2,
+                                 pad_h - pad_h / 2, pad_w - pad_w / 2);
 }
 
 bool maxpool_is_same_3x3s2(const MaxPoolParams& p) {

@@ -15,24 +15,8 @@ using Elem = float;
 using Vec = float32x4_t;
 inline constexpr size_t kWidth = 4;
 
-// Partial vectors go through a small stack copy (NEON has no masked load).
-struct Tail {
-  size_t n;
-};
-inline Tail tail(size_t n) { return {n}; }
-
 inline Vec load(const Elem* p) { return vld1q_f32(p); }
 inline void store(Elem* p, Vec v) { vst1q_f32(p, v); }
-inline Vec load(const Elem* p, Tail t) {
-  float tmp[4] = {0.0f, 0.0f, 0.0f, 0.0f};
-  for (size_t i = 0; i < t.n; ++i) tmp[i] = p[i];
-  return vld1q_f32(tmp);
-}
-inline void store(Elem* p, Vec v, Tail t) {
-  float tmp[4];
-  vst1q_f32(tmp, v);
-  for (size_t i = 0; i < t.n; ++i) p[i] = tmp[i];
-}
 
 inline Vec splat(float v) { return vdupq_n_f32(v); }
 inline Vec zero() { return vdupq_n_f32(0.0f); }
@@ -46,13 +30,6 @@ inline Vec fnma(Vec a, Vec b, Vec c) { return vfmsq_f32(c, a, b); }
 inline Vec max(Vec a, Vec b) { return vmaxq_f32(a, b); }  // FMAX: NaN if either is NaN
 inline Vec min(Vec a, Vec b) { return vminq_f32(a, b); }
 
-// FMAX propagates NaN already: the mask is empty and costs nothing.
-struct NanMask {};
-inline constexpr bool kMaxPropagatesNan = true;
-inline NanMask no_nan() { return {}; }
-inline NanMask nan_of(Vec, Vec) { return {}; }
-inline NanMask either(NanMask, NanMask) { return {}; }
-inline Vec with_nan(Vec v, NanMask) { return v; }
 
 inline Vec clamp_keep_nan(Vec t, float lo, float hi) { return vminq_f32(vmaxq_f32(t, vdupq_n_f32(lo)), vdupq_n_f32(hi)); }
 inline Vec pow2_of_biased(Vec n) { return vreinterpretq_f32_s32(vshlq_n_s32(vreinterpretq_s32_f32(n), 23)); }
@@ -66,3 +43,6 @@ inline Vec mean_of(Acc sum, float count) { return vdivq_f32(sum, vdupq_n_f32(cou
 
 }  // namespace
 }  // namespace egp::kernels::simd
+
+#include "kernels/simd/nan_propagating_max.h"
+#include "kernels/simd/stack_tail.h"

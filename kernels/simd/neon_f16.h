@@ -19,23 +19,8 @@ using Elem = uint16_t;
 using Vec = float16x8_t;
 inline constexpr size_t kWidth = 8;
 
-struct Tail {
-  size_t n;
-};
-inline Tail tail(size_t n) { return {n}; }
-
 inline Vec load(const Elem* p) { return vreinterpretq_f16_u16(vld1q_u16(p)); }
 inline void store(Elem* p, Vec v) { vst1q_u16(p, vreinterpretq_u16_f16(v)); }
-inline Vec load(const Elem* p, Tail t) {
-  uint16_t tmp[8] = {0, 0, 0, 0, 0, 0, 0, 0};
-  for (size_t i = 0; i < t.n; ++i) tmp[i] = p[i];
-  return load(tmp);
-}
-inline void store(Elem* p, Vec v, Tail t) {
-  uint16_t tmp[8];
-  store(tmp, v);
-  for (size_t i = 0; i < t.n; ++i) p[i] = tmp[i];
-}
 
 inline Vec splat(float v) { return vdupq_n_f16(static_cast<float16_t>(v)); }
 inline Vec zero() { return vdupq_n_f16(static_cast<float16_t>(0.0f)); }
@@ -46,12 +31,6 @@ inline Vec div(Vec a, Vec b) { return vdivq_f16(a, b); }
 inline Vec fma(Vec a, Vec b, Vec c) { return vfmaq_f16(c, a, b); }
 inline Vec max(Vec a, Vec b) { return vmaxq_f16(a, b); }  // FMAX: NaN if either is NaN
 
-struct NanMask {};
-inline constexpr bool kMaxPropagatesNan = true;
-inline NanMask no_nan() { return {}; }
-inline NanMask nan_of(Vec, Vec) { return {}; }
-inline NanMask either(NanMask, NanMask) { return {}; }
-inline Vec with_nan(Vec v, NanMask) { return v; }
 
 // fp32 sums of halves: a half accumulator would lose the small terms of a 64x64 map.
 struct Acc {
@@ -121,3 +100,6 @@ inline float16x8_t swish(float16x8_t x) {
 
 }  // namespace
 }  // namespace egp::kernels::simd
+
+#include "kernels/simd/nan_propagating_max.h"
+#include "kernels/simd/stack_tail.h"

@@ -26,25 +26,12 @@ inline Vec each(Vec a, Vec b, F f) {
   return r;
 }
 
-struct Tail {
-  size_t n;
-};
-inline Tail tail(size_t n) { return {n}; }
-
 inline Vec load(const Elem* p) {
   Vec v;
   std::memcpy(v.lane, p, sizeof v.lane);
   return v;
 }
 inline void store(Elem* p, Vec v) { std::memcpy(p, v.lane, sizeof v.lane); }
-inline Vec load(const Elem* p, Tail t) {
-  Vec v{};
-  for (size_t i = 0; i < t.n; ++i) v.lane[i] = p[i];
-  return v;
-}
-inline void store(Elem* p, Vec v, Tail t) {
-  for (size_t i = 0; i < t.n; ++i) p[i] = v.lane[i];
-}
 
 inline Vec splat(float s) {
   Vec v;
@@ -72,12 +59,6 @@ inline float max_keep_nan(float m, float v) { return v != v ? v : (v > m ? v : m
 inline Vec max(Vec a, Vec b) { return each(a, b, max_keep_nan); }
 inline Vec min(Vec a, Vec b) { return each(a, b, [](float x, float y) { return y != y ? y : (y < x ? y : x); }); }
 
-struct NanMask {};
-inline constexpr bool kMaxPropagatesNan = true;
-inline NanMask no_nan() { return {}; }
-inline NanMask nan_of(Vec, Vec) { return {}; }
-inline NanMask either(NanMask, NanMask) { return {}; }
-inline Vec with_nan(Vec v, NanMask) { return v; }
 
 inline Vec clamp_keep_nan(Vec t, float lo, float hi) {  // comparisons with NaN are false
   for (float& x : t.lane) {
@@ -106,3 +87,6 @@ inline Vec mean_of(Acc sum, float count) { return div(sum, splat(count)); }
 
 }  // namespace
 }  // namespace egp::kernels::simd
+
+#include "kernels/simd/nan_propagating_max.h"
+#include "kernels/simd/stack_tail.h"

@@ -5,6 +5,7 @@
 // (sigmoid) and 6e-37 (swish)). That is far inside the 2e-6 absolute error a float sigmoid is
 // usually held to.
 #include <cfloat>
+#include <cmath>
 #include <limits>
 
 #include "kernels/kernel_table.h"
@@ -20,6 +21,7 @@ struct Activation {
   kernels::SwishFn KernelTable::*kernel;
   kernels::SwishFn ref;
   Tolerance tol;
+  float at_inf, at_zero, at_max;  // exact values at +inf, 0 and FLT_MAX
 
   std::vector<float> ref_of(const std::vector<float>& x) const {
     std::vector<float> y(x.size());
@@ -30,8 +32,8 @@ struct Activation {
 
 // SigmoidFn and SwishFn are the same function type, so one member pointer type holds both.
 const Activation kActivations[] = {
-    {"sigmoid", &KernelTable::sigmoid, kernels::sigmoid_ref, Tolerance{1e-37, 4e-7}},
-    {"swish", &KernelTable::swish, kernels::swish_ref, Tolerance{1e-36, 4e-7}},
+    {"sigmoid", &KernelTable::sigmoid, kernels::sigmoid_ref, Tolerance{1e-37, 4e-7}, 1.0f, 0.5f, 1.0f},
+    {"swish", &KernelTable::swish, kernels::swish_ref, Tolerance{1e-36, 4e-7}, INFINITY, 0.0f, FLT_MAX},
 };
 
 TEST_CASE("sigmoid and swish: every ISA matches the reference at every edge length") {
@@ -132,64 +134,36 @@ TEST_CASE("sigmoid and swish: dense sweep over the whole useful range") {
   }
 }
 
-TEST_CASE("sigmoid: special values") {
+TEST_CASE("sigmoid and swish: special values") {
   const float inf = std::numeric_limits<float>::infinity();
   const float nan = std::numeric_limits<float>::quiet_NaN();
   const std::vector<float> x = {nan,    inf,     -inf,    0.0f,    -0.0f,    FLT_MAX, -FLT_MAX, FLT_MIN,
                                 -FLT_MIN, 1e-40f, -1e-40f, 87.0f,   88.0f,    88.5f,   89.0f,    100.0f,
                                 -87.0f, -87.9f,  -88.0f,  -88.1f,  -89.0f,   -100.0f, -1e10f,   1e10f,
                                 -nan,   17.0f,   -17.0f,  1e-7f,   -1e-7f};
-  const std::vector<float> want = kActivations[0].ref_of(x);
-  for (const KernelTable* t : available_tables()) {
-    INFO("isa " << std::string(t->name));
-    // Each value alone (scalar tail paths) and all together (full vectors).
-    for (size_t i = 0; i < x.size(); ++i) {
-      INFO("x " << x[i]);
-      GuardedBuffer in(1);
-      in[0] = x[i];
-      GuardedBuffer out(1);
-      t->sigmoid(in.data(), out.data(), 0, 1);
-      expect_close(out.data(), &want[i], 1, kActivations[0].tol, "sigmoid special");
+  for (const Activation& act : kActivations) {
+    const std::vector<float> want = act.ref_of(x);
+    for (const KernelTable* t : available_tables()) {
+      INFO(act.name << " isa " << std::string(t->name));
+      // Each value alone (scalar tail paths) and all together (full vectors).
+      for (size_t i = 0; i < x.size(); ++i) {
+        INFO("x " << x[i]);
+        GuardedBuffer in(1);
+        in[0] = x[i];
+        GuardedBuffer out(1);
+        (t->*act.kernel)(in.data(), out.data(), 0, 1);
+        expect_close(out.data(), &want[i], 1, act.tol, act.name);
+      }
+      GuardedBuffer in(x);
+      GuardedBuffer out(x.size());
+      (t->*act.kernel)(in.data(), out.data(), 0, x.size());
+      expect_close(out.data(), want.data(), x.size(), act.tol, act.name);
+      CHECK(std::isnan(out[0]));
+      CHECK(out[1] == act.at_inf);
+      CHECK(out[2] == 0.0f);  // not NaN, not -inf
+      CHECK(out[3] == act.at_zero);
+      CHECK(out[5] == act.at_max);
     }
-    GuardedBuffer in(x);
-    GuardedBuffer out(x.size());
-    t->sigmoid(in.data(), out.data(), 0, x.size());
-    expect_close(out.data(), want.data(), x.size(), kActivations[0].tol, "sigmoid special vector");
-    CHECK(std::isnan(out[0]));
-    CHECK(out[1] == 1.0f);
-    CHECK(out[2] == 0.0f);
-    CHECK(out[3] == 0.5f);
-    CHECK(out[5] == 1.0f);
-  }
-}
-
-TEST_CASE("swish: special values") {
-  const float inf = std::numeric_limits<float>::infinity();
-  const float nan = std::numeric_limits<float>::quiet_NaN();
-  const std::vector<float> x = {nan,    inf,     -inf,    0.0f,    -0.0f,    FLT_MAX, -FLT_MAX, FLT_MIN,
-                                -FLT_MIN, 1e-40f, -1e-40f, 87.0f,   88.0f,    88.5f,   89.0f,    100.0f,
-                                -87.0f, -87.9f,  -88.0f,  -88.1f,  -89.0f,   -100.0f, -1e10f,   1e10f,
-                                -nan,   17.0f,   -17.0f,  1e-7f,   -1e-7f};
-  const std::vector<float> want = kActivations[1].ref_of(x);
-  for (const KernelTable* t : available_tables()) {
-    INFO("isa " << std::string(t->name));
-    // Each value alone (scalar tail paths) and all together (full vectors).
-    for (size_t i = 0; i < x.size(); ++i) {
-      INFO("x " << x[i]);
-      GuardedBuffer in(1);
-      in[0] = x[i];
-      GuardedBuffer out(1);
-      t->swish(in.data(), out.data(), 0, 1);
-      expect_close(out.data(), &want[i], 1, kActivations[1].tol, "swish special");
-    }
-    GuardedBuffer in(x);
-    GuardedBuffer out(x.size());
-    t->swish(in.data(), out.data(), 0, x.size());
-    expect_close(out.data(), want.data(), x.size(), kActivations[1].tol, "swish special vector");
-    CHECK(std::isnan(out[0]));
-    CHECK(out[1] == inf);
-    CHECK(out[2] == 0.0f);  // not NaN, not -inf
-    CHECK(out[5] == FLT_MAX);
   }
 }
 
