@@ -2,13 +2,17 @@
 // (kernels/CMakeLists.txt compiles each op once per ISA with EGP_SIMD_ISA_<NAME> and that ISA's
 // flags), the name of the function it defines (EGP_KERNEL(add) is add_avx2 in the AVX2 object),
 // and the loops every op shares. Every ISA header has the same vocabulary:
-//   Elem, Vec, kWidth                     storage element, vector, lanes
+//   Elem, Vec, kWidth                      storage element, vector, lanes
 //   load/store(p[, Tail]), tail(n)         full and partial (n < kWidth lanes, the rest 0) vectors
 //   splat, zero, add, sub, mul, div, fma (a * b + c), max
-//   NanMask, nan_of, either, with_nan,     NaN tracking for pools where max() may drop a NaN
-//     kMaxPropagatesNan                     (empty types where it cannot)
+//   NanMask, no_nan, nan_of, either,       NaN tracking for pools where max() may drop a NaN
+//     with_nan, kMaxPropagatesNan           (empty types where it cannot)
 //   Acc, widen, add/sub on Acc, mean_of    sums wider than Elem (global_average_pool)
-//   sigmoid, swish                         the activations (logistic.h, or the fp16 ones)
+//   sigmoid, swish                         the activations
+// The float vocabularies add the pieces simd/logistic.h builds sigmoid and swish from (neg, fnma,
+// min, clamp_keep_nan, pow2_of_biased, zero_below); the fp16 one has its own activations.
+// Below them: activate(), map() over an array, and One/Four packs of vectors for ops that walk
+// several vectors of channels together.
 #pragma once
 
 #include <cstddef>
