@@ -1,5 +1,5 @@
 // Global average pool, written once over the SIMD vocabulary. Channels are walked in slices of
-// four vectors, then one, then a partial one; each slice makes one pass over the pixels. Each
+// kPoolVectors vectors, then one, then a partial one; each slice makes one pass over the pixels. Each
 // block of kPixelBlock pixels is summed into two partial sums (even / odd pixels) and the block
 // sums are added to the total with Kahan compensation, so the error does not grow with h * w.
 // Sums are Acc (float; fp32 for the fp16 build, whose halves would lose the small terms).
@@ -63,7 +63,9 @@ void EGP_KERNEL(global_average_pool)(const Elem* x, size_t pixels, int channels,
   const size_t c_count = static_cast<size_t>(channels);
   size_t c = static_cast<size_t>(channel_begin);
   const size_t c_end = static_cast<size_t>(channel_end);
-  for (; c + 4 * kWidth <= c_end; c += 4 * kWidth) pool_slice<4>(x + c, pixels, c_count, out + c);
+  for (; c + kPoolVectors * kWidth <= c_end; c += kPoolVectors * kWidth) {
+    pool_slice<kPoolVectors>(x + c, pixels, c_count, out + c);
+  }
   for (; c + kWidth <= c_end; c += kWidth) pool_slice<1>(x + c, pixels, c_count, out + c);
   if (c < c_end) pool_slice<1, true>(x + c, pixels, c_count, out + c, tail(c_end - c));
 }

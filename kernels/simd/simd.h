@@ -16,6 +16,7 @@
 #pragma once
 
 #include <cstddef>
+#include <type_traits>
 
 // One<Vec> and Four<Vec> hold x86 vectors, whose typedefs carry __may_alias__; as a template
 // argument that attribute is dropped (GCC warns), which is harmless: a pack is never used to
@@ -51,11 +52,12 @@ namespace {
 inline Vec activate(Vec x, bool swish_it) { return swish_it ? swish(x) : x; }
 
 // y[i] = F(x[i]) for i < n, four independent vectors per step (the exp/divide chain is long;
-// one vector at a time is latency-bound), then one, then a partial one. In place allowed.
+// one vector at a time is latency-bound), then one, then a partial one. In place allowed. (One
+// float at a time, the plain loop measured faster than four.)
 template <Vec (*F)(Vec)>
 inline void map(const Elem* x, Elem* y, size_t n) {
   size_t i = 0;
-  for (; i + 4 * kWidth <= n; i += 4 * kWidth) {
+  for (; kWidth > 1 && i + 4 * kWidth <= n; i += 4 * kWidth) {
     const Vec a = load(x + i), b = load(x + i + kWidth), c = load(x + i + 2 * kWidth), d = load(x + i + 3 * kWidth);
     store(y + i, F(a));
     store(y + i + kWidth, F(b));
@@ -76,8 +78,19 @@ template <class T>
 struct Four {
   T a, b, c, d;
 };
+// Sixteen one-float "vectors" for the scalar vocabulary's wide pack (4 SSE/NEON registers once
+// the compiler vectorises the member loops).
+template <class T>
+struct Sixteen {
+  T v[16];
+};
 template <template <class> class Pack>
 inline constexpr size_t kPackWidth = sizeof(Pack<char>) * kWidth;  // channels per pack
+
+// The widest pack an op walks at a time: four vectors, or sixteen one-float ones.
+template <class T>
+using WidePack = typename std::conditional<kWidth == 1, Sixteen<T>, Four<T>>::type;
+
 
 // f applied member by member: (Pack<T>, Pack<U>) -> Pack<f's result>.
 template <class T, class U, class F>
@@ -88,9 +101,19 @@ template <class T, class U, class F>
 inline auto zip(Four<T> x, Four<U> y, F f) -> Four<decltype(f(x.a, y.a))> {
   return {f(x.a, y.a), f(x.b, y.b), f(x.c, y.c), f(x.d, y.d)};
 }
+template <class T, class U, class F>
+inline auto zip(const Sixteen<T>& x, const Sixteen<U>& y, F f) -> Sixteen<decltype(f(x.v[0], y.v[0]))> {
+  Sixteen<decltype(f(x.v[0], y.v[0]))> r;
+  for (int i = 0; i < 16; ++i) r.v[i] = f(x.v[i], y.v[i]);
+  return r;
+}
 template <template <class> class Pack, class T>
 inline Pack<T> broadcast(T v) {
-  if constexpr (sizeof(Pack<char>) == 4) {
+  if constexpr (sizeof(Pack<char>) == 16) {
+    Pack<T> r;
+    for (T& x : r.v) x = v;
+    return r;
+  } else if constexpr (sizeof(Pack<char>) == 4) {
     return {v, v, v, v};
   } else {
     return {v};
@@ -100,7 +123,11 @@ inline Pack<T> broadcast(T v) {
 // Full packs, or a One whose vector is partial (`t`) when `kPartial`.
 template <template <class> class Pack, bool kPartial = false>
 inline Pack<Vec> load_pack(const Elem* p, Tail t) {
-  if constexpr (sizeof(Pack<char>) == 4) {
+  if constexpr (sizeof(Pack<char>) == 16) {
+    Pack<Vec> r;
+    for (int i = 0; i < 16; ++i) r.v[i] = load(p + kWidth * i);
+    return r;
+  } else if constexpr (sizeof(Pack<char>) == 4) {
     return {load(p), load(p + kWidth), load(p + 2 * kWidth), load(p + 3 * kWidth)};
   } else if constexpr (kPartial) {
     return {load(p, t)};
@@ -109,8 +136,10 @@ inline Pack<Vec> load_pack(const Elem* p, Tail t) {
   }
 }
 template <bool kPartial = false, template <class> class Pack>
-inline void store_pack(Elem* p, Pack<Vec> v, Tail t) {
-  if constexpr (sizeof(Pack<char>) == 4) {
+inline void store_pack(Elem* p, const Pack<Vec>& v, Tail t) {
+  if constexpr (sizeof(Pack<char>) == 16) {
+    for (int i = 0; i < 16; ++i) store(p + kWidth * i, v.v[i]);
+  } else if constexpr (sizeof(Pack<char>) == 4) {
     store(p, v.a);
     store(p + kWidth, v.b);
     store(p + 2 * kWidth, v.c);

@@ -1,5 +1,6 @@
 // The fused BiFPN node, written once over the SIMD vocabulary. Per output row, the channels are
-// walked in slices: four vectors at a time, then one, then a partial one; inside a slice, the
+// walked in slices: a wide pack (four vectors, sixteen floats in the scalar build) at a time,
+// then one vector, then a partial one; inside a slice, the
 // output pixels go left to right with every running value in registers. The 3x3 s2 pool reuses
 // work between neighbouring pixels: the column max of a window's last column is the next
 // window's first column, so each output vector loads 6 input vectors, not 9. Where max() may drop
@@ -111,7 +112,7 @@ void EGP_KERNEL(weighted_sum)(const Params& p, Elem* out, int row_begin, int row
     const FuseRowOf<Elem> row = make_fuse_row(p, plan, y);
     Elem* dst = out + static_cast<size_t>(y) * row_size;
     size_t c0 = 0;
-    for (; c0 + 4 * kWidth <= c_count; c0 += 4 * kWidth) fuse_slice<Four>(p, plan, row, dst, c0);
+    for (; c0 + kPackWidth<WidePack> <= c_count; c0 += kPackWidth<WidePack>) fuse_slice<WidePack>(p, plan, row, dst, c0);
     for (; c0 + kWidth <= c_count; c0 += kWidth) fuse_slice<One>(p, plan, row, dst, c0);
     if (c0 < c_count) fuse_slice<One, true>(p, plan, row, dst, c0, tail(c_count - c0));
     if (p.activation == Activation::kSwish) map<swish>(dst, dst, row_size);
