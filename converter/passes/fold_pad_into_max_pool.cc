@@ -7,27 +7,20 @@
 
 namespace egp::convert {
 
+namespace {
+
+bool takes_zero_pad(const Node& consumer) {
+  if (!consumer.is_egp(egp_op::kMaxPool2D)) return false;
+  const bool own_pads = consumer.attr_ints("pads", {0, 0, 0, 0}) != std::vector<int64_t>{0, 0, 0, 0};
+  return !own_pads || consumer.attr_int("pad_value", 0) == static_cast<int64_t>(PadValue::kZero);
+}
+
+void pad_with_zeros(Node& pool) { pool.set_int("pad_value", static_cast<int64_t>(PadValue::kZero)); }
+
+}  // namespace
+
 Status fold_pad_into_max_pool(Graph& graph) {
-  for (int n = 0; n < graph.node_count(); ++n) {
-    std::array<int64_t, 4> tlbr;
-    if (graph.node(n).dead || !spatial_zero_pad(graph, graph.node(n), &tlbr)) continue;
-    const ValueId padded = graph.node(n).outputs[0];
-    const ValueId source = graph.node(n).inputs[0];
-    const std::vector<int> uses = graph.consumers(padded);
-    for (int user : uses) {
-      const Node& u = graph.node(user);
-      if (!u.is_egp(egp_op::kMaxPool2D)) continue;
-      std::vector<int64_t> pads = u.attr_ints("pads", {0, 0, 0, 0});
-      const bool own_pads = pads != std::vector<int64_t>{0, 0, 0, 0};
-      if (own_pads && u.attr_int("pad_value", 0) != static_cast<int64_t>(PadValue::kZero)) continue;
-      Node& pool = graph.mutable_node(user);
-      for (int i = 0; i < 4; ++i) pads[i] += tlbr[i];
-      pool.set_ints("pads", pads);
-      pool.set_int("pad_value", static_cast<int64_t>(PadValue::kZero));
-      pool.inputs[0] = source;
-    }
-    if (graph.consumers(padded).empty() && !graph.is_graph_output(padded)) graph.kill_node(n);
-  }
+  fold_zero_pad_into(graph, takes_zero_pad, pad_with_zeros);
   return Status::ok_status();
 }
 

@@ -36,6 +36,27 @@ bool spatial_zero_pad(const Graph& graph, const Node& pad, std::array<int64_t, 4
   return true;
 }
 
+void fold_zero_pad_into(Graph& graph, bool (*takes)(const Node& consumer), void (*finish)(Node& consumer)) {
+  for (int n = 0; n < graph.node_count(); ++n) {
+    std::array<int64_t, 4> tlbr;
+    if (graph.node(n).dead || !spatial_zero_pad(graph, graph.node(n), &tlbr)) continue;
+    const ValueId padded = graph.node(n).outputs[0];
+    const ValueId source = graph.node(n).inputs[0];
+    const std::vector<int> uses = graph.consumers(padded);
+    for (int user : uses) {
+      const Node& u = graph.node(user);
+      if (u.inputs[0] != padded || !takes(u)) continue;
+      std::vector<int64_t> pads = u.attr_ints("pads", {0, 0, 0, 0});
+      for (int i = 0; i < 4; ++i) pads[i] += tlbr[i];
+      Node& folded = graph.mutable_node(user);
+      folded.set_ints("pads", pads);
+      if (finish) finish(folded);
+      folded.inputs[0] = source;
+    }
+    if (graph.consumers(padded).empty() && !graph.is_graph_output(padded)) graph.kill_node(n);
+  }
+}
+
 bool scalar_constant(const Graph& graph, ValueId id, float* value) {
   const Value& v = graph.value(id);
   if (!v.is_constant() || v.data->type != ElemType::kFloat32 || v.data->numel() != 1) return false;

@@ -1,4 +1,4 @@
-// Matching helpers shared by the passes.
+// Matching and rewriting helpers shared by the passes.
 #pragma once
 
 #include <array>
@@ -20,6 +20,11 @@ int producer_if_onnx(const Graph& graph, ValueId id, const char* onnx_type);
 // For an ONNX Pad on a 4-D tensor that pads only H and W, with non-negative amounts (the front end
 // already rejected non-zero values and non-constant modes): the amounts as (top, left, bottom, right).
 bool spatial_zero_pad(const Graph& graph, const Node& pad, std::array<int64_t, 4>* tlbr);
+
+// Folds every spatial zero Pad into each consumer that reads it as its first input and that
+// `takes` accepts: the consumer's "pads" grow by the Pad's amounts, `finish` (when given) completes
+// it, and it reads the Pad's source instead. A Pad nothing reads any more dies.
+void fold_zero_pad_into(Graph& graph, bool (*takes)(const Node& consumer), void (*finish)(Node& consumer));
 
 // The single float of a one-element float constant.
 bool scalar_constant(const Graph& graph, ValueId id, float* value);
