@@ -198,11 +198,7 @@ Status eval_reduce_sum(const Graph& graph, int index, const TensorData& in, cons
     }
     reduce.assign(rank, true);
   }
-  for (int64_t a : axes) {
-    int64_t axis;
-    if (!normalize_axis(a, rank, &axis)) return invalid_model("ReduceSum axis out of range");
-    reduce[axis] = true;
-  }
+  if (!mark_axes(axes, &reduce)) return invalid_model("ReduceSum axis out of range");
   // Accumulate in double over the kept index; element counts here are tiny.
   std::vector<double> acc(shape_numel(out_shape), 0.0);
   for (int64_t i = 0; i < in.numel(); ++i) {

@@ -10,6 +10,15 @@ bool normalize_axis(int64_t axis, int64_t rank, int64_t* out) {
   return true;
 }
 
+bool mark_axes(const std::vector<int64_t>& axes, std::vector<bool>* mask) {
+  for (int64_t a : axes) {
+    int64_t axis;
+    if (!normalize_axis(a, static_cast<int64_t>(mask->size()), &axis)) return false;
+    (*mask)[axis] = true;
+  }
+  return true;
+}
+
 bool broadcast_shapes(const Shape& a, const Shape& b, Shape* out) {
   size_t rank = std::max(a.size(), b.size());
   Shape result(rank);

@@ -12,6 +12,10 @@ namespace egp::convert {
 // Normalises a possibly negative axis against `rank`; false when out of range.
 bool normalize_axis(int64_t axis, int64_t rank, int64_t* out);
 
+// Sets (*mask)[axis] for each of `axes`, normalised against mask->size(); false when one is out
+// of range.
+bool mark_axes(const std::vector<int64_t>& axes, std::vector<bool>* mask);
+
 // Numpy-style broadcast of two shapes; false when incompatible.
 bool broadcast_shapes(const Shape& a, const Shape& b, Shape* out);
 

@@ -306,31 +306,30 @@ Status infer_transpose(Ctx& c) {
   return Status::ok_status();
 }
 
+// `x` without the axes marked in `drop`, or with them as 1 when `keep`.
+Shape without_axes(const Shape& x, const std::vector<bool>& drop, bool keep) {
+  Shape out;
+  for (size_t d = 0; d < x.size(); ++d) {
+    if (!drop[d]) {
+      out.push_back(x[d]);
+    } else if (keep) {
+      out.push_back(1);
+    }
+  }
+  return out;
+}
+
 Status infer_reduce_sum(Ctx& c) {
   std::vector<int64_t> axes;
   bool present;
   EGP_RETURN_IF_ERROR(read_axes(c.graph, c.index, 1, &axes, &present));
   const Shape& x = c.shape(0);
   const bool keep = c.node().attr_int("keepdims", 1) != 0;
-  if (axes.empty() && c.node().attr_int("noop_with_empty_axes", 0)) {
-    c.out(0, x, c.in(0).type);
-    return Status::ok_status();
-  }
-  std::vector<bool> reduce(x.size(), axes.empty());
-  for (int64_t a : axes) {
-    int64_t axis;
-    if (!normalize_axis(a, static_cast<int64_t>(x.size()), &axis)) return c.bad("axis");
-    reduce[axis] = true;
-  }
-  Shape out;
-  for (size_t d = 0; d < x.size(); ++d) {
-    if (!reduce[d]) {
-      out.push_back(x[d]);
-    } else if (keep) {
-      out.push_back(1);
-    }
-  }
-  c.out(0, out, c.in(0).type);
+  // Empty axes reduce every axis, unless noop_with_empty_axes asks for identity.
+  const bool noop = c.node().attr_int("noop_with_empty_axes", 0) != 0;
+  std::vector<bool> reduce(x.size(), axes.empty() && !noop);
+  if (!mark_axes(axes, &reduce)) return c.bad("axis");
+  c.out(0, without_axes(x, reduce, keep), c.in(0).type);
   return Status::ok_status();
 }
 
@@ -354,11 +353,9 @@ Status infer_unsqueeze(Ctx& c) {
   const Shape& x = c.shape(0);
   const int64_t rank = static_cast<int64_t>(x.size() + axes.size());
   std::vector<bool> inserted(rank, false);
-  for (int64_t a : axes) {
-    int64_t axis;
-    if (!normalize_axis(a, rank, &axis) || inserted[axis]) return c.bad("axes");
-    inserted[axis] = true;
-  }
+  if (!mark_axes(axes, &inserted)) return c.bad("axes");
+  // A repeated axis leaves fewer marks than axes.
+  if (std::count(inserted.begin(), inserted.end(), true) != static_cast<std::ptrdiff_t>(axes.size())) return c.bad("axes");
   Shape out;
   size_t next = 0;
   for (int64_t d = 0; d < rank; ++d) out.push_back(inserted[d] ? 1 : x[next++]);
@@ -372,19 +369,12 @@ Status infer_squeeze(Ctx& c) {
   EGP_RETURN_IF_ERROR(read_axes(c.graph, c.index, 1, &axes, &present));
   const Shape& x = c.shape(0);
   std::vector<bool> drop(x.size(), false);
-  if (!present) {
-    for (size_t d = 0; d < x.size(); ++d) drop[d] = x[d] == 1;
-  }
-  for (int64_t a : axes) {
-    int64_t axis;
-    if (!normalize_axis(a, static_cast<int64_t>(x.size()), &axis) || x[axis] != 1) return c.bad("axes");
-    drop[axis] = true;
-  }
-  Shape out;
+  if (!mark_axes(axes, &drop)) return c.bad("axes");
   for (size_t d = 0; d < x.size(); ++d) {
-    if (!drop[d]) out.push_back(x[d]);
+    if (drop[d] && x[d] != 1) return c.bad("axes");
+    if (!present) drop[d] = x[d] == 1;
   }
-  c.out(0, out, c.in(0).type);
+  c.out(0, without_axes(x, drop, false), c.in(0).type);
   return Status::ok_status();
 }
 
