@@ -10,6 +10,7 @@ add_custom_target(egp_pass_models DEPENDS ${EGP_PASS_MODELS_DIR}/pass_models.sta
 
 egp_add_test_binary(egp_converter_tests
   converter_test_util.cc
+  graph_builder.cc
   import_test.cc
   fold_passes_test.cc
   fuse_passes_test.cc

@@ -39,6 +39,17 @@ Status load_graph(const std::string& path, const std::string& stop_after, conver
   return convert::run_pipeline(*graph, convert::default_pipeline(), stop_after == "all" ? "" : stop_after);
 }
 
+void for_both_opsets(const std::string& base, const std::string& stop_after,
+                     const std::function<void(convert::Graph& graph)>& check) {
+  for (const char* opset : {"_op9", "_op13"}) {
+    const std::string name = base + opset;
+    CAPTURE(name);
+    convert::Graph graph;
+    REQUIRE(load_graph(pass_model(name), stop_after, &graph).ok());
+    check(graph);
+  }
+}
+
 int count_ops(const convert::Graph& graph, const std::string& qualified_type) {
   int n = 0;
   for (int i = 0; i < graph.node_count(); ++i) {

@@ -2,6 +2,7 @@
 // prefix of the pipeline, op counting, and comparing a converted graph with PyTorch.
 #pragma once
 
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -21,6 +22,11 @@ std::string network_model(const std::string& base);
 // Imports `path` and runs the default pipeline up to and including `stop_after` ("" = import
 // only, "all" = every pass).
 Status load_graph(const std::string& path, const std::string& stop_after, convert::Graph* graph);
+
+// Runs `check` on BASE_op9 and BASE_op13 (each pass model is exported at both opsets), each
+// loaded through load_graph(..., stop_after, ...).
+void for_both_opsets(const std::string& base, const std::string& stop_after,
+                     const std::function<void(convert::Graph& graph)>& check);
 
 // Live nodes of a qualified type ("Conv" for ONNX, "egp.Conv2D" for egp).
 int count_ops(const convert::Graph& graph, const std::string& qualified_type);

@@ -7,6 +7,7 @@
 #include "converter/onnx/shape_inference.h"
 #include "converter/passes/passes.h"
 #include "tests/converter/converter_test_util.h"
+#include "tests/converter/graph_builder.h"
 
 namespace egp::test {
 namespace {
@@ -14,7 +15,6 @@ namespace {
 using convert::Graph;
 using convert::Node;
 using convert::Shape;
-using convert::TensorData;
 using convert::ValueId;
 
 const std::vector<std::string> kShapeOps = {"Constant", "ConstantOfShape", "Concat", "Reshape", "Slice", "Transpose", "Cast"};
@@ -27,37 +27,6 @@ std::vector<int> nodes_of(const Graph& g, const std::string& qualified) {
   return out;
 }
 
-// A small hand-built graph, for the op types torch does not emit for this network.
-struct Builder {
-  Graph g;
-  ValueId input(const std::string& name, Shape shape) {
-    convert::Value v;
-    v.name = name;
-    v.shape = std::move(shape);
-    v.has_shape = true;
-    ValueId id = g.add_value(v);
-    g.inputs.push_back(id);
-    return id;
-  }
-  ValueId ints(const std::string& name, Shape dims, std::vector<int64_t> values) {
-    return g.add_constant(name, TensorData::from_ints(std::move(dims), std::move(values)));
-  }
-  ValueId node(const std::string& type, std::vector<ValueId> inputs, const std::string& out,
-               std::map<std::string, std::vector<int64_t>> ints_attrs = {}, std::map<std::string, int64_t> int_attrs = {}) {
-    Node n;
-    n.name = out + "_node";
-    n.op_type = type;
-    n.inputs = std::move(inputs);
-    convert::Value v;
-    v.name = out;
-    n.outputs = {g.add_value(v)};
-    for (auto& [k, a] : ints_attrs) n.set_ints(k, a);
-    for (auto& [k, a] : int_attrs) n.set_int(k, a);
-    g.add_node(std::move(n));
-    return g.node(g.node_count() - 1).outputs[0];
-  }
-};
-
 TEST_CASE("fold_constants: torch's opset-13 F.pad subgraphs disappear, the Pads stay") {
   Graph graph;
   REQUIRE(load_graph(pass_model("conv_swish_op13"), "", &graph).ok());
@@ -69,10 +38,7 @@ TEST_CASE("fold_constants: torch's opset-13 F.pad subgraphs disappear, the Pads 
 }
 
 TEST_CASE("fold_constants: BiFPN fusion weights fold to relu(w) / (sum relu(w) + 1e-4) scalars") {
-  for (const std::string name : {"fusion_upsample_op9", "fusion_upsample_op13"}) {
-    CAPTURE(name);
-    Graph graph;
-    REQUIRE(load_graph(pass_model(name), "fold_constants", &graph).ok());
+  for_both_opsets("fusion_upsample", "fold_constants", [](Graph& graph) {
     CHECK(count_onnx(graph, {"Relu", "ReduceSum", "Div", "Gather", "Constant"}) == 0);
     // w = [0.7, -0.3]: relu clamps the second, so the scalars are 0.7 / 0.7001 and 0.
     std::vector<float> scalars;
@@ -85,24 +51,23 @@ TEST_CASE("fold_constants: BiFPN fusion weights fold to relu(w) / (sum relu(w) +
     REQUIRE(scalars.size() == 2);
     CHECK(scalars[0] == doctest::Approx(0.7 / (0.7 + 1e-4)).epsilon(1e-6));
     CHECK(scalars[1] == 0.0f);
-  }
+  });
 }
 
 TEST_CASE("fold_constants: int64 shape arithmetic (Shape, Gather, Mul, Unsqueeze, Concat, Slice, Cast, Squeeze)") {
-  Builder b;
-  b.g.opset = 13;
+  GraphBuilder b(13);
   const ValueId x = b.input("x", {1, 3, 128, 64});
-  const ValueId s = b.node("Shape", {x}, "s");
-  const ValueId h = b.node("Gather", {s, b.ints("two", {}, {2})}, "h", {}, {{"axis", 0}});
-  const ValueId hw = b.node("Mul", {h, b.node("Gather", {s, b.ints("three", {}, {3})}, "w", {}, {{"axis", 0}})}, "hw");
-  const ValueId u = b.node("Unsqueeze", {hw, b.ints("axes0", {1}, {0})}, "u");
-  const ValueId target = b.node("Concat", {b.ints("lead", {2}, {1, 3}), u}, "target", {}, {{"axis", 0}});
-  const ValueId r = b.node("Reshape", {x, target}, "r");
-  const ValueId rev = b.node("Slice", {s, b.ints("st", {1}, {-1}), b.ints("en", {1}, {-1000000}), b.ints("ax", {1}, {0}),
+  const ValueId s = b.op("Shape", {x}, "s");
+  const ValueId h = b.op("Gather", {s, b.ints("two", {}, {2})}, "h", {}, {{"axis", 0}});
+  const ValueId hw = b.op("Mul", {h, b.op("Gather", {s, b.ints("three", {}, {3})}, "w", {}, {{"axis", 0}})}, "hw");
+  const ValueId u = b.op("Unsqueeze", {hw, b.ints("axes0", {1}, {0})}, "u");
+  const ValueId target = b.op("Concat", {b.ints("lead", {2}, {1, 3}), u}, "target", {}, {{"axis", 0}});
+  const ValueId r = b.op("Reshape", {x, target}, "r");
+  const ValueId rev = b.op("Slice", {s, b.ints("st", {1}, {-1}), b.ints("en", {1}, {-1000000}), b.ints("ax", {1}, {0}),
                                        b.ints("sp", {1}, {-1})},
                              "rev");
-  const ValueId f = b.node("Cast", {rev}, "f", {}, {{"to", 1}});
-  const ValueId sq = b.node("Squeeze", {b.node("Unsqueeze", {r, b.ints("axes3", {1}, {3})}, "r4"), b.ints("axes3b", {1}, {3})}, "sq");
+  const ValueId f = b.op("Cast", {rev}, "f", {}, {{"to", 1}});
+  const ValueId sq = b.op("Squeeze", {b.op("Unsqueeze", {r, b.ints("axes3", {1}, {3})}, "r4"), b.ints("axes3b", {1}, {3})}, "sq");
   b.g.outputs = {sq};
   REQUIRE(convert::infer_graph(b.g).ok());
   REQUIRE(convert::fold_constants(b.g).ok());
@@ -121,13 +86,12 @@ TEST_CASE("fold_constants: int64 shape arithmetic (Shape, Gather, Mul, Unsqueeze
 }
 
 TEST_CASE("remove_identity: Identity chains and all-zero Pads go, graph output names survive") {
-  Builder b;
-  b.g.opset = 9;
+  GraphBuilder b(9);
   const ValueId x = b.input("x", {1, 4, 8, 8});
-  const ValueId a = b.node("Relu", {x}, "a");
-  const ValueId p = b.node("Pad", {a}, "p", {{"pads", {0, 0, 0, 0, 0, 0, 0, 0}}});
-  const ValueId i1 = b.node("Identity", {p}, "i1");
-  const ValueId out = b.node("Identity", {i1}, "out");
+  const ValueId a = b.op("Relu", {x}, "a");
+  const ValueId p = b.op("Pad", {a}, "p", {{"pads", {0, 0, 0, 0, 0, 0, 0, 0}}});
+  const ValueId i1 = b.op("Identity", {p}, "i1");
+  const ValueId out = b.op("Identity", {i1}, "out");
   b.g.outputs = {out};
   REQUIRE(convert::infer_graph(b.g).ok());
   REQUIRE(convert::remove_identity(b.g).ok());
@@ -140,23 +104,17 @@ TEST_CASE("remove_identity: Identity chains and all-zero Pads go, graph output n
 }
 
 TEST_CASE("fold_batch_norm: every BatchNormalization of a --keep-bn style export folds into its conv") {
-  for (const std::string name : {"conv_bn_op9", "conv_bn_op13"}) {
-    CAPTURE(name);
-    Graph graph;
-    REQUIRE(load_graph(pass_model(name), "remove_identity", &graph).ok());
+  for_both_opsets("conv_bn", "remove_identity", [](Graph& graph) {
     CHECK(count_ops(graph, "BatchNormalization") == 3);
     REQUIRE(convert::run_pipeline(graph, {{"fold_batch_norm", convert::fold_batch_norm}}).ok());
     CHECK(count_ops(graph, "BatchNormalization") == 0);
     CHECK(count_ops(graph, "Conv") == 3);
     for (int c : nodes_of(graph, "Conv")) CHECK(graph.node(c).inputs.size() == 3);  // bias added
-  }
+  });
 }
 
 TEST_CASE("fold_pad_into_conv: SAME F.pad amounts become the conv's explicit pads") {
-  for (const std::string name : {"conv_swish_op9", "conv_swish_op13"}) {
-    CAPTURE(name);
-    Graph graph;
-    REQUIRE(load_graph(pass_model(name), "fold_pad_into_conv", &graph).ok());
+  for_both_opsets("conv_swish", "fold_pad_into_conv", [](Graph& graph) {
     CHECK(count_onnx(graph, {"Pad"}) == 0);
     std::vector<std::vector<int64_t>> pads;
     for (int n = 0; n < graph.node_count(); ++n) {
@@ -166,14 +124,11 @@ TEST_CASE("fold_pad_into_conv: SAME F.pad amounts become the conv's explicit pad
     CHECK(pads == std::vector<std::vector<int64_t>>{{1, 1, 1, 1}, {0, 0, 1, 1}, {2, 2, 2, 2}, {0, 0, 0, 0}});
     CHECK(count_ops(graph, "egp.DepthwiseConv2D") == 1);
     CHECK(count_ops(graph, "egp.Conv2D") == 3);
-  }
+  });
 }
 
 TEST_CASE("fold_pad_into_max_pool: F.pad + MaxPool is a ZERO-padded pool, a padded MaxPool stays NEG_INF") {
-  for (const std::string name : {"zero_pad_max_pool_op9", "zero_pad_max_pool_op13"}) {
-    CAPTURE(name);
-    Graph graph;
-    REQUIRE(load_graph(pass_model(name), "fold_pad_into_max_pool", &graph).ok());
+  for_both_opsets("zero_pad_max_pool", "fold_pad_into_max_pool", [](Graph& graph) {
     CHECK(count_onnx(graph, {"Pad"}) == 0);
     const std::vector<int> pools = nodes_of(graph, "egp.MaxPool2D");
     REQUIRE(pools.size() == 2);
@@ -183,7 +138,7 @@ TEST_CASE("fold_pad_into_max_pool: F.pad + MaxPool is a ZERO-padded pool, a padd
     CHECK(zero.attr_ints("pads") == std::vector<int64_t>{0, 0, 1, 1});
     CHECK(own.attr_int("pad_value", -1) == static_cast<int64_t>(convert::PadValue::kNegInf));
     CHECK(own.attr_ints("pads") == std::vector<int64_t>{1, 1, 1, 1});
-  }
+  });
 }
 
 }  // namespace

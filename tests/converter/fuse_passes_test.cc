@@ -23,10 +23,7 @@ std::vector<const Node*> egp_nodes(const Graph& g, const char* type) {
 }
 
 TEST_CASE("fuse_swish: x * sigmoid(x) after a conv becomes activation SWISH on the conv") {
-  for (const std::string name : {"conv_swish_op9", "conv_swish_op13"}) {
-    CAPTURE(name);
-    Graph graph;
-    REQUIRE(load_graph(pass_model(name), "fuse_swish", &graph).ok());
+  for_both_opsets("conv_swish", "fuse_swish", [](Graph& graph) {
     CHECK(count_onnx(graph, {"Sigmoid", "Mul"}) == 0);
     CHECK(count_ops(graph, "egp.Swish") == 0);
     std::vector<Activation> acts;
@@ -36,7 +33,7 @@ TEST_CASE("fuse_swish: x * sigmoid(x) after a conv becomes activation SWISH on t
     CHECK(acts == std::vector<Activation>{Activation::kSwish, Activation::kSwish, Activation::kSwish, Activation::kNone});
     // The fused conv writes the Mul's output value.
     CHECK(graph.value(graph.outputs[0]).name == "out");
-  }
+  });
 }
 
 TEST_CASE("fuse_swish: a swish whose input is not a conv becomes one Swish op") {
@@ -48,10 +45,7 @@ TEST_CASE("fuse_swish: a swish whose input is not a conv becomes one Swish op") 
 }
 
 TEST_CASE("fuse_conv_activation: the SE gate's Sigmoid fuses into the excite conv") {
-  for (const std::string name : {"se_block_op9", "se_block_op13"}) {
-    CAPTURE(name);
-    Graph graph;
-    REQUIRE(load_graph(pass_model(name), "fuse_conv_activation", &graph).ok());
+  for_both_opsets("se_block", "fuse_conv_activation", [](Graph& graph) {
     CHECK(count_onnx(graph, {"Sigmoid"}) == 0);
     int sigmoid_convs = 0, swish_convs = 0;
     for (int n = 0; n < graph.node_count(); ++n) {
@@ -70,14 +64,11 @@ TEST_CASE("fuse_conv_activation: the SE gate's Sigmoid fuses into the excite con
     CHECK(graph.value(muls[0]->inputs[1]).shape == Shape{1, 1, 1, 32});
     CHECK(count_ops(graph, "egp.Add") == 1);
     CHECK(count_ops(graph, "egp.GlobalAveragePool") == 1);
-  }
+  });
 }
 
 TEST_CASE("fuse_weighted_sum: w0*a + w1*up(b) then swish is one WeightedSum reading b before the upsample") {
-  for (const std::string name : {"fusion_upsample_op9", "fusion_upsample_op13"}) {
-    CAPTURE(name);
-    Graph graph;
-    REQUIRE(load_graph(pass_model(name), "fuse_weighted_sum", &graph).ok());
+  for_both_opsets("fusion_upsample", "fuse_weighted_sum", [](Graph& graph) {
     const auto sums = egp_nodes(graph, convert::egp_op::kWeightedSum);
     REQUIRE(sums.size() == 1);
     const Node& ws = *sums[0];
@@ -93,14 +84,11 @@ TEST_CASE("fuse_weighted_sum: w0*a + w1*up(b) then swish is one WeightedSum read
     CHECK(count_ops(graph, "egp.Upsample") == 0);
     CHECK(count_ops(graph, "egp.Swish") == 0);
     CHECK(count_onnx(graph, {"Add", "Mul"}) == 0);
-  }
+  });
 }
 
 TEST_CASE("fuse_weighted_sum: a zero-padded SAME 3x3/2 max-pool input is absorbed as MAXPOOL3X3S2") {
-  for (const std::string name : {"fusion_pool_op9", "fusion_pool_op13"}) {
-    CAPTURE(name);
-    Graph graph;
-    REQUIRE(load_graph(pass_model(name), "fuse_weighted_sum", &graph).ok());
+  for_both_opsets("fusion_pool", "fuse_weighted_sum", [](Graph& graph) {
     const auto sums = egp_nodes(graph, convert::egp_op::kWeightedSum);
     REQUIRE(sums.size() == 1);
     const Node& ws = *sums[0];
@@ -112,7 +100,7 @@ TEST_CASE("fuse_weighted_sum: a zero-padded SAME 3x3/2 max-pool input is absorbe
     CHECK(w[2] == doctest::Approx(2.0 / 3.5001).epsilon(1e-6));
     CHECK(graph.value(ws.inputs[2]).shape == Shape{1, 8, 128, 128});
     CHECK(count_ops(graph, "egp.MaxPool2D") == 0);
-  }
+  });
 }
 
 }  // namespace

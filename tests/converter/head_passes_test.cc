@@ -7,6 +7,7 @@
 #include "converter/onnx/shape_inference.h"
 #include "converter/passes/passes.h"
 #include "tests/converter/converter_test_util.h"
+#include "tests/converter/graph_builder.h"
 
 namespace egp::test {
 namespace {
@@ -26,10 +27,7 @@ ValueId output_named(const Graph& g, const std::string& name) {
 }
 
 TEST_CASE("fuse_classification_sigmoid: the sigmoid after the level concat moves into the class convs") {
-  for (const std::string name : {"tiny_head_op9", "tiny_head_op13"}) {
-    CAPTURE(name);
-    Graph graph;
-    REQUIRE(load_graph(pass_model(name), "fuse_classification_sigmoid", &graph).ok());
+  for_both_opsets("tiny_head", "fuse_classification_sigmoid", [](Graph& graph) {
     CHECK(count_onnx(graph, {"Sigmoid"}) == 0);
     int sigmoid_convs = 0;
     for (int n = 0; n < graph.node_count(); ++n) {
@@ -44,14 +42,11 @@ TEST_CASE("fuse_classification_sigmoid: the sigmoid after the level concat moves
     const int producer = graph.producer(output_named(graph, "classification"));
     REQUIRE(producer >= 0);
     CHECK(graph.node(producer).is_onnx("Concat"));
-  }
+  });
 }
 
 TEST_CASE("merge_translation_head: xy (18) and z (9) become one 27-channel conv per level") {
-  for (const std::string name : {"tiny_head_op9", "tiny_head_op13"}) {
-    CAPTURE(name);
-    Graph graph;
-    REQUIRE(load_graph(pass_model(name), "merge_translation_head", &graph).ok());
+  for_both_opsets("tiny_head", "merge_translation_head", [](Graph& graph) {
     int merged = 0, merged_depthwise = 0;
     for (int n = 0; n < graph.node_count(); ++n) {
       const Node& node = graph.node(n);
@@ -81,7 +76,7 @@ TEST_CASE("merge_translation_head: xy (18) and z (9) become one 27-channel conv 
     // Per level: box dw+pw, class dw+pw, translation merged dw+pw; plus the two level convs.
     CHECK(count_ops(graph, "egp.Conv2D") == 8);
     CHECK(count_ops(graph, "egp.DepthwiseConv2D") == 6);
-  }
+  });
 }
 
 // x -> [dw_xy] -> pw_xy (18 ch) / [dw_z] -> pw_z (9 ch) -> Transpose -> Reshape [1,-1,2] / [1,-1,1]
@@ -94,25 +89,8 @@ struct HeadGraph {
 };
 
 void make_head_graph(bool depthwise, HeadGraph* h) {
-  Graph& g = h->g;
-  g.opset = 13;
-  convert::Value xv;
-  xv.name = "x";
-  xv.shape = {1, 4, 2, 2};
-  xv.has_shape = true;
-  h->x = g.add_value(xv);
-  g.inputs = {h->x};
-  auto add = [&](const std::string& type, std::vector<ValueId> in, const std::string& out) {
-    Node n;
-    n.name = "/" + out;
-    n.op_type = type;
-    n.inputs = std::move(in);
-    convert::Value v;
-    v.name = out;
-    n.outputs = {g.add_value(v)};
-    const int index = g.add_node(std::move(n));
-    return index;
-  };
+  GraphBuilder b(13);
+  h->x = b.input("x", {1, 4, 2, 2});
   auto filled = [](size_t n, float base) {
     std::vector<float> v(n);
     for (size_t i = 0; i < n; ++i) v[i] = base + static_cast<float>(i);
@@ -125,32 +103,25 @@ void make_head_graph(bool depthwise, HeadGraph* h) {
   h->dxy = filled(4 * 9, 2000.0f);
   h->dz = filled(4 * 9, 3000.0f);
   h->dbxy = filled(4, 4000.0f);
-  auto constant = [&](const std::string& name, Shape dims, std::vector<float> v) {
-    return g.add_constant(name, convert::TensorData::from_floats(std::move(dims), std::move(v)));
-  };
   ValueId in_xy = h->x, in_z = h->x;
   if (depthwise) {
-    const int dxy = add("Conv", {h->x, constant("dxy", {4, 1, 3, 3}, h->dxy), constant("dbxy", {4}, h->dbxy)}, "dxy");
-    const int dz = add("Conv", {h->x, constant("dz", {4, 1, 3, 3}, h->dz)}, "dz");
-    for (int d : {dxy, dz}) {
-      g.mutable_node(d).set_int("group", 4);
-      g.mutable_node(d).set_ints("pads", {1, 1, 1, 1});
-    }
-    in_xy = g.node(dxy).outputs[0];
-    in_z = g.node(dz).outputs[0];
+    const ValueId dxy = b.op("Conv", {h->x, b.floats("dxy", {4, 1, 3, 3}, h->dxy), b.floats("dbxy", {4}, h->dbxy)}, "dxy",
+                             {{"pads", {1, 1, 1, 1}}}, {{"group", 4}});
+    const ValueId dz = b.op("Conv", {h->x, b.floats("dz", {4, 1, 3, 3}, h->dz)}, "dz", {{"pads", {1, 1, 1, 1}}}, {{"group", 4}});
+    in_xy = dxy;
+    in_z = dz;
   }
-  const int pxy = add("Conv", {in_xy, constant("wxy", {18, 4, 1, 1}, h->wxy), constant("bxy", {18}, h->bxy)}, "pxy");
-  const int pz = add("Conv", {in_z, constant("wz", {9, 4, 1, 1}, h->wz), constant("bz", {9}, h->bz)}, "pz");
+  const ValueId pxy = b.op("Conv", {in_xy, b.floats("wxy", {18, 4, 1, 1}, h->wxy), b.floats("bxy", {18}, h->bxy)}, "pxy");
+  const ValueId pz = b.op("Conv", {in_z, b.floats("wz", {9, 4, 1, 1}, h->wz), b.floats("bz", {9}, h->bz)}, "pz");
   std::vector<ValueId> parts;
-  for (auto [conv, k] : std::vector<std::pair<int, int64_t>>{{pxy, 2}, {pz, 1}}) {
-    const int t = add("Transpose", {g.node(conv).outputs[0]}, g.value(g.node(conv).outputs[0]).name + "_t");
-    g.mutable_node(t).set_ints("perm", {0, 2, 3, 1});
-    const ValueId shape = g.add_constant("shape", convert::TensorData::from_ints({3}, {1, -1, k}));
-    parts.push_back(g.node(add("Reshape", {g.node(t).outputs[0], shape}, g.value(g.node(conv).outputs[0]).name + "_r")).outputs[0]);
+  for (auto [conv, k] : std::vector<std::pair<ValueId, int64_t>>{{pxy, 2}, {pz, 1}}) {
+    const std::string name = b.g.value(conv).name;
+    const ValueId t = b.op("Transpose", {conv}, name + "_t", {{"perm", {0, 2, 3, 1}}});
+    parts.push_back(b.op("Reshape", {t, b.ints("shape", {3}, {1, -1, k})}, name + "_r"));
   }
-  const int cat = add("Concat", parts, "translation_raw");
-  g.mutable_node(cat).set_int("axis", 2);
-  g.outputs = {g.node(cat).outputs[0]};
+  b.g.outputs = {b.op("Concat", parts, "translation_raw", {}, {{"axis", 2}})};
+  h->g = std::move(b.g);
+  Graph& g = h->g;
   REQUIRE(convert::infer_graph(g).ok());
   REQUIRE(convert::lower_layer_ops(g).ok());
   REQUIRE(convert::merge_translation_head(g).ok());
@@ -231,10 +202,7 @@ TEST_CASE("merge_translation_head: different depthwise convs become one with mul
 }
 
 TEST_CASE("head_output_views: level convs write straight into their slice of the flat outputs") {
-  for (const std::string name : {"tiny_head_op9", "tiny_head_op13"}) {
-    CAPTURE(name);
-    Graph graph;
-    REQUIRE(load_graph(pass_model(name), "all", &graph).ok());
+  for_both_opsets("tiny_head", "all", [](Graph& graph) {
     CHECK(count_onnx(graph, {"Transpose", "Reshape", "Concat"}) == 0);
     // Levels are 16x16 and 8x8 with 9 anchors.
     const std::vector<std::pair<std::string, int64_t>> heads = {{"regression", 4}, {"classification", 1}, {"translation_raw", 3}};
@@ -260,7 +228,7 @@ TEST_CASE("head_output_views: level convs write straight into their slice of the
     CHECK(graph.value(feat).shape == Shape{1, 16, 16, 8});
     CHECK(graph.value(feat).onnx_shape == Shape{1, 8, 16, 16});
     CHECK(graph.outputs.size() == 4);
-  }
+  });
 }
 
 }  // namespace

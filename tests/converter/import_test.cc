@@ -9,10 +9,16 @@ namespace {
 
 using convert::Graph;
 
+// The ImportInfo of pass model `name`, whose import must succeed into *graph.
+convert::ImportInfo import_pass_model(const std::string& name, Graph* graph) {
+  convert::ImportInfo info;
+  REQUIRE(convert::import_onnx_file(pass_model(name), {}, graph, &info).ok());
+  return info;
+}
+
 TEST_CASE("import: opset, op counts and static shapes of an opset-9 export") {
   Graph graph;
-  convert::ImportInfo info;
-  REQUIRE(convert::import_onnx_file(pass_model("conv_swish_op9"), {}, &graph, &info).ok());
+  const convert::ImportInfo info = import_pass_model("conv_swish_op9", &graph);
   CHECK(info.opset == 9);
   CHECK(info.producer.find("pytorch") == 0);
   CHECK(info.op_counts.at("Conv") == 4);
@@ -30,8 +36,7 @@ TEST_CASE("import: opset, op counts and static shapes of an opset-9 export") {
 
 TEST_CASE("import: opset-13 pads subgraphs are evaluated at import, the Pad sees constant amounts") {
   Graph graph;
-  convert::ImportInfo info;
-  REQUIRE(convert::import_onnx_file(pass_model("conv_swish_op13"), {}, &graph, &info).ok());
+  const convert::ImportInfo info = import_pass_model("conv_swish_op13", &graph);
   CHECK(info.opset == 13);
   CHECK(info.op_counts.at("ConstantOfShape") == 4);
   int pads = 0;
@@ -54,11 +59,7 @@ TEST_CASE("import: opset-13 pads subgraphs are evaluated at import, the Pad sees
 }
 
 TEST_CASE("import: Resize (opset 13) and Upsample (opset 9) get the 2x output size") {
-  for (const std::string name : {"fusion_upsample_op9", "fusion_upsample_op13"}) {
-    CAPTURE(name);
-    Graph graph;
-    convert::ImportInfo info;
-    REQUIRE(convert::import_onnx_file(pass_model(name), {}, &graph, &info).ok());
+  for_both_opsets("fusion_upsample", "", [](Graph& graph) {
     int resizes = 0;
     for (int n = 0; n < graph.node_count(); ++n) {
       const convert::Node& node = graph.node(n);
@@ -68,7 +69,7 @@ TEST_CASE("import: Resize (opset 13) and Upsample (opset 9) get the 2x output si
       }
     }
     CHECK(resizes == 1);
-  }
+  });
 }
 
 }  // namespace

@@ -5,43 +5,15 @@
 #include "converter/onnx/shape_inference.h"
 #include "converter/passes/passes.h"
 #include "tests/converter/converter_test_util.h"
+#include "tests/converter/graph_builder.h"
 
 namespace egp::test {
 namespace {
 
-using convert::Graph;
 using convert::Node;
 using convert::Shape;
 using convert::TensorData;
 using convert::ValueId;
-
-struct Builder {
-  Graph g;
-  explicit Builder(int64_t opset) { g.opset = opset; }
-  ValueId input(Shape shape) {
-    convert::Value v;
-    v.name = "input";
-    v.shape = std::move(shape);
-    v.has_shape = true;
-    ValueId id = g.add_value(v);
-    g.inputs.push_back(id);
-    return id;
-  }
-  ValueId floats(const std::string& name, Shape dims, std::vector<float> values) {
-    return g.add_constant(name, TensorData::from_floats(std::move(dims), std::move(values)));
-  }
-  Node& node(const std::string& type, std::vector<ValueId> inputs, const std::string& out) {
-    Node n;
-    n.name = "/" + out;
-    n.op_type = type;
-    n.inputs = std::move(inputs);
-    convert::Value v;
-    v.name = out;
-    n.outputs = {g.add_value(v)};
-    return g.mutable_node(g.add_node(std::move(n)));
-  }
-  ValueId out(const Node& n) const { return n.outputs[0]; }
-};
 
 std::vector<float> iota_floats(size_t n) {
   std::vector<float> v(n);
@@ -49,9 +21,9 @@ std::vector<float> iota_floats(size_t n) {
   return v;
 }
 
-Builder resize_graph(const char* coordinate_mode, const char* nearest_mode) {
-  Builder b(13);
-  const ValueId x = b.input({1, 2, 4, 4});
+GraphBuilder resize_graph(const char* coordinate_mode, const char* nearest_mode) {
+  GraphBuilder b(13);
+  const ValueId x = b.input("input", {1, 2, 4, 4});
   Node& r = b.node("Resize", {x, convert::kNoValue, b.floats("scales", {4}, {1, 1, 2, 2})}, "up");
   r.attrs["coordinate_transformation_mode"].kind = convert::Attribute::Kind::kString;
   r.attrs["coordinate_transformation_mode"].s = coordinate_mode;
@@ -69,7 +41,7 @@ TEST_CASE("lower_layer_ops: Resize becomes Upsample only when its nearest mappin
            {"align_corners", "round_prefer_floor"}}) {  // x*(n-1)/(2n-1) rounds to x/2 at 2x
     const std::string mapping = std::string(coord) + " + " + nearest;
     CAPTURE(mapping);
-    Builder b = resize_graph(coord, nearest);
+    GraphBuilder b = resize_graph(coord, nearest);
     REQUIRE(convert::infer_graph(b.g).ok());
     REQUIRE(convert::lower_layer_ops(b.g).ok());
     CHECK(count_ops(b.g, "egp.Upsample") == 1);
@@ -78,7 +50,7 @@ TEST_CASE("lower_layer_ops: Resize becomes Upsample only when its nearest mappin
                                                                                  {"asymmetric", "ceil"}}) {
     const std::string mapping = std::string(coord) + " + " + nearest;
     CAPTURE(mapping);
-    Builder b = resize_graph(coord, nearest);
+    GraphBuilder b = resize_graph(coord, nearest);
     REQUIRE(convert::infer_graph(b.g).ok());
     const Status s = convert::lower_layer_ops(b.g);
     CHECK(s.code() == StatusCode::kUnsupported);
@@ -88,8 +60,8 @@ TEST_CASE("lower_layer_ops: Resize becomes Upsample only when its nearest mappin
 }
 
 TEST_CASE("lower_layer_ops: group == channels is depthwise, other groups stay a grouped Conv2D") {
-  Builder b(9);
-  const ValueId x = b.input({1, 4, 8, 8});
+  GraphBuilder b(9);
+  const ValueId x = b.input("input", {1, 4, 8, 8});
   Node& dw = b.node("Conv", {x, b.floats("wd", {4, 1, 3, 3}, iota_floats(36))}, "dw");
   dw.set_int("group", 4);
   Node& grouped = b.node("Conv", {b.out(dw), b.floats("wg", {8, 2, 1, 1}, iota_floats(16))}, "grouped");
@@ -103,8 +75,8 @@ TEST_CASE("lower_layer_ops: group == channels is depthwise, other groups stay a 
 }
 
 TEST_CASE("lower_elementwise_ops: the SE gate Mul puts the full tensor first, constant operands stay ONNX") {
-  Builder b(13);
-  const ValueId x = b.input({1, 4, 8, 8});
+  GraphBuilder b(13);
+  const ValueId x = b.input("input", {1, 4, 8, 8});
   Node& gap = b.node("GlobalAveragePool", {x}, "gap");
   Node& mul = b.node("Mul", {b.out(gap), x}, "gated");
   Node& scaled = b.node("Mul", {b.out(mul), b.floats("two", {}, {2.0f})}, "scaled");
@@ -119,8 +91,8 @@ TEST_CASE("lower_elementwise_ops: the SE gate Mul puts the full tensor first, co
 }
 
 TEST_CASE("check_lowered: an op left without an egp form is named with its ONNX shapes") {
-  Builder b(13);
-  const ValueId x = b.input({1, 4, 8, 8});
+  GraphBuilder b(13);
+  const ValueId x = b.input("input", {1, 4, 8, 8});
   const ValueId y = b.out(b.node("Mul", {x, b.floats("two", {}, {2.0f})}, "scaled"));
   b.g.outputs = {y};
   REQUIRE(convert::infer_graph(b.g).ok());
@@ -133,8 +105,8 @@ TEST_CASE("check_lowered: an op left without an egp form is named with its ONNX 
 }
 
 TEST_CASE("remove_dead_code: keeps what reaches an output, including through views") {
-  Builder b(9);
-  const ValueId x = b.input({1, 4, 8, 8});
+  GraphBuilder b(9);
+  const ValueId x = b.input("input", {1, 4, 8, 8});
   const ValueId used = b.out(b.node("Sigmoid", {x}, "used"));
   b.node("Relu", {x}, "dangling");
   const ValueId viewed = b.out(b.node("Sigmoid", {x}, "viewed"));
@@ -154,8 +126,8 @@ TEST_CASE("remove_dead_code: keeps what reaches an output, including through vie
 }
 
 TEST_CASE("convert_to_nhwc: activations NHWC, OIHW weights to OHWI, depthwise to [kh,kw,C]") {
-  Builder b(9);
-  const ValueId x = b.input({1, 2, 4, 4});
+  GraphBuilder b(9);
+  const ValueId x = b.input("input", {1, 2, 4, 4});
   b.node("Conv", {x, b.floats("w", {3, 2, 1, 2}, iota_floats(12))}, "conv");
   b.node("Conv", {b.out(b.g.node(0)), b.floats("wd", {3, 1, 2, 1}, iota_floats(6))}, "dw").set_int("group", 3);
   b.g.outputs = {b.out(b.g.node(1))};
