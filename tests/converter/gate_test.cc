@@ -19,9 +19,15 @@ namespace fs = std::filesystem;
 
 const std::string kPrevious = "an earlier, good conversion\n";
 
-// Converts `model` onto an output that already exists; returns the status after checking that
-// the output still holds what it held and that no temporary file is left.
-Status convert_onto_existing(const std::string& model) {
+struct Conversion {
+  Status status;
+  std::string output;  // what the output file holds afterwards
+  ConvertReport report;
+};
+
+// Converts `model` onto an output that already holds kPrevious, checking that no temporary file
+// is left.
+Conversion convert_onto_existing(const std::string& model) {
   const fs::path dir = fs::temp_directory_path() / ("egp_converter_gate_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   const fs::path out = dir / "out.egp";
@@ -29,51 +35,48 @@ Status convert_onto_existing(const std::string& model) {
   ConvertOptions options;
   options.input_path = model;
   options.output_path = out.string();
-  ConvertReport report;
-  const Status s = convert_onnx_file(options, &report);
+  Conversion c;
+  c.status = convert_onnx_file(options, &c.report);
   std::ifstream in(out, std::ios::binary);
-  CHECK(std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()) == kPrevious);
+  c.output.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
   CHECK(!fs::exists(out.string() + ".tmp"));
   fs::remove_all(dir);
-  return s;
+  return c;
+}
+
+// Converting pass model `name` fails with a message holding each of `parts`, and the existing
+// output keeps what it held.
+void check_stopped(const std::string& name, const std::vector<std::string>& parts) {
+  const Conversion c = convert_onto_existing(pass_model(name));
+  CAPTURE(c.status.to_string());
+  CHECK_FALSE(c.status.ok());
+  CHECK(c.output == kPrevious);
+  for (const std::string& part : parts) {
+    CAPTURE(part);
+    CHECK(c.status.message().find(part) != std::string::npos);
+  }
 }
 
 TEST_CASE("gate: a Conv with kernel_shape [0,0] is stopped by the load checks and writes nothing") {
-  const Status s = convert_onto_existing(pass_model("conv_kernel_zero"));
-  CAPTURE(s.to_string());
-  CHECK_FALSE(s.ok());
-  CHECK(s.message().find("conv_kernel_zero.onnx") != std::string::npos);
-  CHECK(s.message().find("kernel 0x0") != std::string::npos);
+  check_stopped("conv_kernel_zero", {"conv_kernel_zero.onnx", "kernel 0x0"});
 }
 
 TEST_CASE("gate: a Resize with scales [1,1,0,0] is stopped by the load checks and writes nothing") {
-  const Status s = convert_onto_existing(pass_model("resize_scales_zero"));
-  CAPTURE(s.to_string());
-  CHECK_FALSE(s.ok());
-  CHECK(s.message().find("load checks") != std::string::npos);
-  CHECK(s.message().find("dimension 0") != std::string::npos);
+  check_stopped("resize_scales_zero", {"load checks", "dimension 0"});
 }
 
 TEST_CASE("gate: a good model still converts onto an existing output") {
-  const fs::path dir = fs::temp_directory_path() / ("egp_converter_gate_ok_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  const fs::path out = dir / "out.egp";
-  std::ofstream(out, std::ios::binary) << kPrevious;
-  ConvertOptions options;
-  options.input_path = pass_model("conv_swish_op13");
-  options.output_path = out.string();
-  ConvertReport report;
-  const Status s = convert_onnx_file(options, &report);
-  CHECK_MESSAGE(s.ok(), s.to_string());
-  CHECK(fs::file_size(out) == report.egp_file_bytes);
-  fs::remove_all(dir);
+  const Conversion c = convert_onto_existing(pass_model("conv_swish_op13"));
+  CHECK_MESSAGE(c.status.ok(), c.status.to_string());
+  CHECK(c.output.size() == c.report.egp_file_bytes);
 }
 
 TEST_CASE("gate: a directory as the ONNX input is an error naming it") {
   const fs::path dir = fs::temp_directory_path();
-  const Status s = convert_onto_existing(dir.string());
-  CHECK(s.code() == StatusCode::kIoError);
-  CHECK(s.message().find("'" + dir.string() + "' is a directory") != std::string::npos);
+  const Conversion c = convert_onto_existing(dir.string());
+  CHECK(c.status.code() == StatusCode::kIoError);
+  CHECK(c.status.message().find("'" + dir.string() + "' is a directory") != std::string::npos);
+  CHECK(c.output == kPrevious);
 }
 
 }  // namespace

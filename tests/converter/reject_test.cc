@@ -58,48 +58,40 @@ Status convert_expecting_failure(const std::string& input) {
   return s;
 }
 
+// Converting pass model `name` fails with `code` and a message holding each of `parts`.
+void check_rejected(const std::string& name, StatusCode code, const std::vector<std::string>& parts) {
+  CAPTURE(name);
+  const Status s = convert_expecting_failure(pass_model(name));
+  CHECK(s.code() == code);
+  const std::string m = s.message();
+  CAPTURE(m);
+  for (const std::string& part : parts) {
+    CAPTURE(part);
+    CHECK(m.find(part) != std::string::npos);
+  }
+}
+
 TEST_CASE("reject: data movement the runtime cannot do names the node and its op, and writes nothing") {
-  const Status constant = convert_expecting_failure(pass_model("concat_constant"));
-  CHECK(constant.code() == StatusCode::kUnsupported);
-  CHECK_MESSAGE(constant.message().find("(Concat, inputs: ") != std::string::npos, constant.message());
-  CHECK_MESSAGE(constant.message().find("data movement of a constant") != std::string::npos, constant.message());
+  check_rejected("concat_constant", StatusCode::kUnsupported, {"(Concat, inputs: ", "data movement of a constant"});
   // An integer activation: the Cast stays ONNX and check_lowered names it.
-  const Status cast = convert_expecting_failure(pass_model("cast_to_int"));
-  CHECK(cast.code() == StatusCode::kUnsupported);
-  CHECK_MESSAGE(cast.message().find("(Cast, inputs: ") != std::string::npos, cast.message());
+  check_rejected("cast_to_int", StatusCode::kUnsupported, {"(Cast, inputs: "});
 }
 
 TEST_CASE("reject: an unsupported op names the node, its op type and its input shapes") {
-  const Status s = convert_expecting_failure(pass_model("unsupported_op"));
-  CHECK(s.code() == StatusCode::kUnsupported);
-  const std::string m = s.message();
-  CAPTURE(m);
-  CHECK(m.find("Elu") != std::string::npos);
-  CHECK(m.find("'/Elu'") != std::string::npos);
-  CHECK(m.find("[1,8,128,128]") != std::string::npos);
+  check_rejected("unsupported_op", StatusCode::kUnsupported, {"Elu", "'/Elu'", "[1,8,128,128]"});
 }
 
 TEST_CASE("reject: an unsupported attribute names the node, the attribute and the input shapes") {
-  const Status s = convert_expecting_failure(pass_model("unsupported_attribute"));
-  CHECK(s.code() == StatusCode::kUnsupported);
-  const std::string m = s.message();
-  CAPTURE(m);
-  CHECK(m.find("dilations=[2,2]") != std::string::npos);
-  CHECK(m.find("'/conv/Conv'") != std::string::npos);
-  CHECK(m.find("(Conv,") != std::string::npos);
-  CHECK(m.find("[1,3,128,128]") != std::string::npos);
+  check_rejected("unsupported_attribute", StatusCode::kUnsupported,
+                 {"dilations=[2,2]", "'/conv/Conv'", "(Conv,", "[1,3,128,128]"});
 }
 
 TEST_CASE("reject: dynamic input shape") {
-  const Status s = convert_expecting_failure(pass_model("dynamic_input"));
-  CHECK(s.code() == StatusCode::kInvalidArgument);
-  CHECK(s.message().find("dynamic shape [1,3,height,width]") != std::string::npos);
+  check_rejected("dynamic_input", StatusCode::kInvalidArgument, {"dynamic shape [1,3,height,width]"});
 }
 
 TEST_CASE("reject: input size not a multiple of 128") {
-  const Status s = convert_expecting_failure(pass_model("size_96"));
-  CHECK(s.code() == StatusCode::kInvalidArgument);
-  CHECK(s.message().find("96x96 is not a multiple of 128") != std::string::npos);
+  check_rejected("size_96", StatusCode::kInvalidArgument, {"96x96 is not a multiple of 128"});
 }
 
 TEST_CASE("reject: missing, empty, truncated and non-ONNX files") {
