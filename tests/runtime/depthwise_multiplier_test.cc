@@ -116,16 +116,9 @@ std::vector<uint8_t> grouped_file(const Conv& cv) {
 
 // The reference executor's output for an NHWC input, back in NHWC.
 std::vector<float> reference_nhwc(const std::vector<uint8_t>& file, const Conv& cv, const std::vector<float>& nhwc) {
-  const int h = cv.s.h, w = cv.s.w, c = cv.s.c, oc = cv.out_channels();
-  std::vector<float> nchw(nhwc.size());
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x)
-      for (int ch = 0; ch < c; ++ch) nchw[(ch * h + y) * w + x] = nhwc[(y * w + x) * c + ch];
-  test::ReferenceExecutor ref;
-  Status st = ref.load_bytes(file);
-  REQUIRE_MESSAGE(st.ok(), st.to_string());
+  const int oc = cv.out_channels();
   std::map<std::string, test::ReferenceOutput> outputs;
-  st = ref.run(nchw, &outputs);
+  const Status st = test::run_reference_nhwc(file, nhwc, &outputs);
   REQUIRE_MESSAGE(st.ok(), st.to_string());
   const std::vector<float>& o = outputs.at("output").data;
   std::vector<float> out(o.size());

@@ -171,16 +171,8 @@ TEST_CASE("schedule: chains side by side give the same bits at 1 and 2 threads, 
   const std::vector<uint8_t> file = branches_graph(rng);
   const auto model = load(file);
   const std::vector<float> nhwc = test::random_floats(rng, kSide * kSide * kTrunk, -1.0f, 1.0f);
-  std::vector<float> nchw(nhwc.size());
-  for (int y = 0; y < kSide; ++y)
-    for (int x = 0; x < kSide; ++x)
-      for (int c = 0; c < kTrunk; ++c)
-        nchw[static_cast<size_t>((c * kSide + y) * kSide + x)] = nhwc[static_cast<size_t>((y * kSide + x) * kTrunk + c)];
-  test::ReferenceExecutor ref;
-  Status st = ref.load_bytes(file);
-  REQUIRE_MESSAGE(st.ok(), st.to_string());
   std::map<std::string, test::ReferenceOutput> expected;
-  st = ref.run(nchw, &expected);
+  const Status st = test::run_reference_nhwc(file, nhwc, &expected);
   REQUIRE_MESSAGE(st.ok(), st.to_string());
 
   std::vector<std::vector<float>> at_one_thread;

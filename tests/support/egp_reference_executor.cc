@@ -125,6 +125,13 @@ Status ReferenceExecutor::validate() {
     auto in_shape = [&](int k) { return tensors->Get(op->inputs()->Get(k))->shape(); };
     const auto* os = tensors->Get(out)->shape();
     const size_t n_in = op->inputs()->size();
+    // Whether the output's height and width are what a window op's (Conv2D, DepthwiseConv2D,
+    // MaxPool2D) kernel, stride and pads make of input 0.
+    auto window_fits = [&](const auto* p) {
+      const int64_t oh = (in_shape(0)->Get(1) + p->pad_top() + p->pad_bottom() - p->kernel_h()) / p->stride_h() + 1;
+      const int64_t ow = (in_shape(0)->Get(2) + p->pad_left() + p->pad_right() - p->kernel_w()) / p->stride_w() + 1;
+      return os->Get(1) == oh && os->Get(2) == ow;
+    };
     switch (op->params_type()) {
       case fb::OpParams::Conv2D: {
         const fb::Conv2D* p = op->params_as_Conv2D();
@@ -134,9 +141,7 @@ Status ReferenceExecutor::validate() {
         if (buffer_floats(p->weights()) != co * p->kernel_h() * p->kernel_w() * (ci / g)) return bad("Conv2D weights size");
         if (p->bias() >= 0 && buffer_floats(p->bias()) != co) return bad("Conv2D bias size");
         if (p->stride_h() < 1 || p->stride_w() < 1) return bad("stride");
-        const int64_t oh = (in_shape(0)->Get(1) + p->pad_top() + p->pad_bottom() - p->kernel_h()) / p->stride_h() + 1;
-        const int64_t ow = (in_shape(0)->Get(2) + p->pad_left() + p->pad_right() - p->kernel_w()) / p->stride_w() + 1;
-        if (os->Get(1) != oh || os->Get(2) != ow) return bad("Conv2D output size");
+        if (!window_fits(p)) return bad("Conv2D output size");
         break;
       }
       case fb::OpParams::DepthwiseConv2D: {
@@ -148,17 +153,13 @@ Status ReferenceExecutor::validate() {
         if (buffer_floats(p->weights()) != int64_t{p->kernel_h()} * p->kernel_w() * os->Get(3)) return bad("dw weights size");
         if (p->bias() >= 0 && buffer_floats(p->bias()) != os->Get(3)) return bad("dw bias size");
         if (p->stride_h() < 1 || p->stride_w() < 1) return bad("stride");
-        const int64_t oh = (in_shape(0)->Get(1) + p->pad_top() + p->pad_bottom() - p->kernel_h()) / p->stride_h() + 1;
-        const int64_t ow = (in_shape(0)->Get(2) + p->pad_left() + p->pad_right() - p->kernel_w()) / p->stride_w() + 1;
-        if (os->Get(1) != oh || os->Get(2) != ow) return bad("DepthwiseConv2D output size");
+        if (!window_fits(p)) return bad("DepthwiseConv2D output size");
         break;
       }
       case fb::OpParams::MaxPool2D: {
         const fb::MaxPool2D* p = op->params_as_MaxPool2D();
         if (n_in != 1 || p->stride_h() < 1 || p->stride_w() < 1) return bad("MaxPool2D");
-        const int64_t oh = (in_shape(0)->Get(1) + p->pad_top() + p->pad_bottom() - p->kernel_h()) / p->stride_h() + 1;
-        const int64_t ow = (in_shape(0)->Get(2) + p->pad_left() + p->pad_right() - p->kernel_w()) / p->stride_w() + 1;
-        if (os->Get(1) != oh || os->Get(2) != ow || os->Get(3) != in_shape(0)->Get(3)) return bad("MaxPool2D output size");
+        if (!window_fits(p) || os->Get(3) != in_shape(0)->Get(3)) return bad("MaxPool2D output size");
         break;
       }
       case fb::OpParams::Add:
@@ -249,7 +250,8 @@ const float* ReferenceExecutor::buffer(int index) const {
   return reinterpret_cast<const float*>(weights_ + model_->buffers()->Get(index)->offset());
 }
 
-Status ReferenceExecutor::run(const std::vector<float>& input, std::map<std::string, ReferenceOutput>* outputs) {
+Status ReferenceExecutor::run(const std::vector<float>& input, std::map<std::string, ReferenceOutput>* outputs,
+                              bool input_nhwc) {
   const auto* tensors = model_->tensors();
   storage_.assign(tensors->size(), {});
   for (uint32_t t = 0; t < tensors->size(); ++t) {
@@ -260,7 +262,7 @@ Status ReferenceExecutor::run(const std::vector<float>& input, std::map<std::str
   const std::vector<int64_t> onnx = input_onnx_shape();
   if (static_cast<int64_t>(input.size()) != numel(in)) return invalid_argument("input size");
   const auto* s = tensors->Get(in)->shape();
-  if (s->size() == 4 && onnx.size() == 4) {  // NCHW -> NHWC
+  if (s->size() == 4 && onnx.size() == 4 && !input_nhwc) {  // NCHW -> NHWC
     const int64_t h = s->Get(1), w = s->Get(2), c = s->Get(3);
     for (int64_t ch = 0; ch < c; ++ch)
       for (int64_t y = 0; y < h; ++y)
@@ -287,6 +289,13 @@ Status ReferenceExecutor::run(const std::vector<float>& input, std::map<std::str
     (*outputs)[x->name()->str()] = std::move(out);
   }
   return Status::ok_status();
+}
+
+Status run_reference_nhwc(const std::vector<uint8_t>& file, const std::vector<float>& input,
+                          std::map<std::string, ReferenceOutput>* outputs) {
+  ReferenceExecutor executor;
+  EGP_RETURN_IF_ERROR(executor.load_bytes(file));
+  return executor.run(input, outputs, /*input_nhwc=*/true);
 }
 
 Status ReferenceExecutor::run_op(int index) {

@@ -29,9 +29,10 @@ class ReferenceExecutor {
   // The graph input's ONNX shape, e.g. [1,3,256,256].
   std::vector<int64_t> input_onnx_shape() const;
 
-  // Runs the graph on an input given in its ONNX layout (NCHW) and returns every graph output,
-  // keyed by name, converted back to its ONNX layout.
-  Status run(const std::vector<float>& input, std::map<std::string, ReferenceOutput>* outputs);
+  // Runs the graph on an input given in its ONNX layout (NCHW), or with `input_nhwc` in the
+  // runtime's (as a session takes it), and returns every graph output, keyed by name, converted
+  // back to its ONNX layout.
+  Status run(const std::vector<float>& input, std::map<std::string, ReferenceOutput>* outputs, bool input_nhwc = false);
 
  private:
   Status validate();
@@ -46,5 +47,9 @@ class ReferenceExecutor {
   uint64_t weights_size_ = 0;
   std::vector<std::vector<float>> storage_;  // per tensor; empty for views
 };
+
+// Loads `file` and runs it on an input in the runtime's layout (NHWC), as a session would.
+Status run_reference_nhwc(const std::vector<uint8_t>& file, const std::vector<float>& input,
+                          std::map<std::string, ReferenceOutput>* outputs);
 
 }  // namespace egp::test
