@@ -45,14 +45,7 @@ std::vector<uint8_t> lying_model(const std::string& output_name, std::vector<int
   return b.finish({in}, {out});
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  if (argc != 2) {
-    std::fprintf(stderr, "usage: egp_write_bad_inputs DIR\n");
-    return 2;
-  }
-  const std::string dir = argv[1];
+bool write_bad_inputs(const std::string& dir) {
   std::error_code ec;
   std::filesystem::remove_all(dir, ec);
   std::filesystem::create_directories(dir + "/a_directory", ec);
@@ -74,15 +67,17 @@ int main(int argc, char** argv) {
                   write_npy(dir + "/shape_overflow.npy", "(4294967296, 4294967296, 4)", {}) &&
                   egp::test::write_text_file(dir + "/camera_huge_fx.txt", "1e308 688.9 435.9 242.5\n") &&
                   egp::test::write_text_file(dir + "/camera_huge_cx.txt", "687.7 688.9 1e300 242.5\n") &&
-                  egp::test::write_file(dir + "/unnamed_output.egp", model.data(), model.size()) &&
-                  egp::test::write_file(dir + "/escaped_output.egp", escaped.data(), escaped.size()) &&
-                  egp::test::write_file(dir + "/onnx_shape_overrun.egp", overrun.data(), overrun.size()) &&
-                  egp::test::write_file(dir + "/nan_weight.egp", nan_weight.data(), nan_weight.size()) &&
+                  egp::test::write_file(dir + "/unnamed_output.egp", model) &&
+                  egp::test::write_file(dir + "/escaped_output.egp", escaped) &&
+                  egp::test::write_file(dir + "/onnx_shape_overrun.egp", overrun) &&
+                  egp::test::write_file(dir + "/nan_weight.egp", nan_weight) &&
                   write_npy(dir + "/ones.npy", "(1, 3, 4, 4)", ones);
-  if (!ok) {
-    std::fprintf(stderr, "egp_write_bad_inputs: cannot write into %s\n", dir.c_str());
-    return 1;
-  }
-  std::printf("wrote the bad inputs into %s\n", dir.c_str());
-  return 0;
+  if (ok) std::printf("wrote the bad inputs into %s\n", dir.c_str());
+  return ok;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return egp::test::generator_main(argc, argv, "egp_write_bad_inputs", write_bad_inputs);
 }

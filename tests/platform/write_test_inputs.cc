@@ -13,12 +13,9 @@
 using egp::test::write_file;
 using egp::test::write_text_file;
 
-int main(int argc, char** argv) {
-  if (argc != 2) {
-    std::fprintf(stderr, "usage: egp_write_test_inputs DIR\n");
-    return 2;
-  }
-  const std::string dir = argv[1];
+namespace {
+
+bool write_test_inputs(const std::string& dir) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   egp::test::PoseGraphOptions g;
@@ -40,16 +37,17 @@ int main(int argc, char** argv) {
       frame[static_cast<size_t>(w) * h + static_cast<size_t>(y) * w + 2 * x] = static_cast<uint8_t>(100 + x % 56);
       frame[static_cast<size_t>(w) * h + static_cast<size_t>(y) * w + 2 * x + 1] = static_cast<uint8_t>(150 - y % 40);
     }
-  const bool ok = write_file(dir + "/pose_test_graph.egp", model.data(), model.size()) &&
-                  write_file(dir + "/pose_test_graph_short_head.egp", bad_model.data(), bad_model.size()) &&
-                  write_file(dir + "/frame_896x504.nv12", frame.data(), frame.size()) &&
-                  write_text_file(dir + "/camera_params_hololens2.txt",
-                             "687.7084133264314 688.8967461985196 435.87585657815976 242.48218786961218 1000 1.0\n") &&
-                  write_text_file(dir + "/camera_params_missing.txt", "687.7 688.9 435.9\n") &&
-                  write_text_file(dir + "/camera_params_nan.txt", "687.7 nan 435.9 242.5 1000 1\n");
-  if (!ok) {
-    std::fprintf(stderr, "egp_write_test_inputs: cannot write into %s\n", dir.c_str());
-    return 1;
-  }
-  return 0;
+  return write_file(dir + "/pose_test_graph.egp", model) &&
+         write_file(dir + "/pose_test_graph_short_head.egp", bad_model) &&
+         write_file(dir + "/frame_896x504.nv12", frame) &&
+         write_text_file(dir + "/camera_params_hololens2.txt",
+                         "687.7084133264314 688.8967461985196 435.87585657815976 242.48218786961218 1000 1.0\n") &&
+         write_text_file(dir + "/camera_params_missing.txt", "687.7 688.9 435.9\n") &&
+         write_text_file(dir + "/camera_params_nan.txt", "687.7 nan 435.9 242.5 1000 1\n");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return egp::test::generator_main(argc, argv, "egp_write_test_inputs", write_test_inputs);
 }
