@@ -50,15 +50,25 @@ class HeadTrunk(nn.Module):
         return torch.cat(outputs, dim=1)
 
 
-class BoxHead(HeadTrunk):
+class PerAnchorHead(HeadTrunk):
+    """The trunk, then one final conv giving `values` numbers per anchor, held as attribute
+    `final` (the name the original checkpoint gives it)."""
+
+    def __init__(self, channels, final, values):
+        super().__init__(channels)
+        self.final_name = final
+        self.values_per_anchor = values
+        setattr(self, final, SeparableConvBlock(channels, NUM_ANCHORS * values, norm=False))
+
+    def predict_level(self, feat):
+        return flatten_per_anchor(getattr(self, self.final_name)(feat), self.values_per_anchor)
+
+
+class BoxHead(PerAnchorHead):
     """`regression`: (ty, tx, th, tw) per anchor."""
 
     def __init__(self, channels):
-        super().__init__(channels)
-        self.header = SeparableConvBlock(channels, NUM_ANCHORS * 4, norm=False)
-
-    def predict_level(self, feat):
-        return flatten_per_anchor(self.header(feat), 4)
+        super().__init__(channels, "header", 4)
 
 
 class ClassHead(HeadTrunk):
@@ -81,15 +91,11 @@ class ClassHead(HeadTrunk):
         return logits if self.emit_logits else torch.sigmoid(logits)
 
 
-class RotationHead(HeadTrunk):
+class RotationHead(PerAnchorHead):
     """`rotation`: axis-angle / pi per anchor."""
 
     def __init__(self, channels):
-        super().__init__(channels)
-        self.initial_rotation = SeparableConvBlock(channels, NUM_ANCHORS * 3, norm=False)
-
-    def predict_level(self, feat):
-        return flatten_per_anchor(self.initial_rotation(feat), 3)
+        super().__init__(channels, "initial_rotation", 3)
 
 
 class TranslationHead(HeadTrunk):
@@ -106,12 +112,8 @@ class TranslationHead(HeadTrunk):
         return torch.cat((xy, z), dim=2)
 
 
-class HandHead(HeadTrunk):
+class HandHead(PerAnchorHead):
     """`hand`: 21 joints x (x, y, z) per anchor."""
 
     def __init__(self, channels):
-        super().__init__(channels)
-        self.initial_hand_coords = SeparableConvBlock(channels, NUM_ANCHORS * NUM_HAND_VALUES, norm=False)
-
-    def predict_level(self, feat):
-        return flatten_per_anchor(self.initial_hand_coords(feat), NUM_HAND_VALUES)
+        super().__init__(channels, "initial_hand_coords", NUM_HAND_VALUES)
