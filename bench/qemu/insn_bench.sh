@@ -116,6 +116,22 @@ table() {
 classes() {
   printf '%-14s %16s %16s\n' "$1" "$(class_count "$2" "$r2" sdot_udot)" "$(class_count "$2" "$r2" fp16_vector)"
 }
+# report HEADING LABEL_A KEY_A LABEL_B KEY_B NAME RATIO_LINE: the table, RATIO_LINE, both R2
+# processes' instruction classes, and every figure with $ratio in $out/NAME.json (keyed by the labels)
+report() {
+  table "$1" "$2" "$3" "$4" "$5"
+  echo "$7"
+  printf '%-14s %16s %16s\n' "R=$r2 process" "SDOT/UDOT" "FP16 vector"
+  classes "$2" "$3"
+  classes "$4" "$5"
+  cat >"$out/$6.json" <<EOF
+{"model": "$model", "cpu": "$cpu", "runs": [$r1, $r2], "threads": 1,
+ "$2_insns": [$(insns "$3" "$r1"), $(insns "$3" "$r2")], "$4_insns": [$(insns "$5" "$r1"), $(insns "$5" "$r2")],
+ "$2_per_inference": $(per_run "$3"), "$4_per_inference": $(per_run "$5"), "ratio": $ratio,
+ "sdot_udot": {"$2": $(class_count "$3" "$r2" sdot_udot), "$4": $(class_count "$5" "$r2" sdot_udot)},
+ "fp16_vector": {"$2": $(class_count "$3" "$r2" fp16_vector), "$4": $(class_count "$5" "$r2" fp16_vector)}}
+EOF
+}
 
 # The matcher's positive control: N SDOT + N UDOT and N FP16 FMLA must be counted as such.
 probe_n=1000
@@ -137,20 +153,9 @@ if [ "$precision" = fp16 ]; then
     for p in "${pids[@]}"; do wait "$p"; done
     pids=()
   done
-  fp32_per=$(per_run ours) fp16_per=$(per_run ours16)
-  ratio=$(ratio_of "$fp16_per" "$fp32_per")
-  table egopose fp32 ours fp16 ours16
-  echo "ratio fp16/fp32: $ratio (target <= 0.6: $(verdict_of "$ratio"); $((SECONDS - start)) s)"
-  printf '%-14s %16s %16s\n' "R=$r2 process" "SDOT/UDOT" "FP16 vector"
-  classes fp32 ours
-  classes fp16 ours16
-  cat >"$out/insn_bench_fp16.json" <<EOF
-{"model": "$model", "cpu": "$cpu", "runs": [$r1, $r2], "threads": 1,
- "fp32_insns": [$(insns ours "$r1"), $(insns ours "$r2")], "fp16_insns": [$(insns ours16 "$r1"), $(insns ours16 "$r2")],
- "fp32_per_inference": $fp32_per, "fp16_per_inference": $fp16_per, "ratio": $ratio,
- "sdot_udot": {"fp32": $(class_count ours "$r2" sdot_udot), "fp16": $(class_count ours16 "$r2" sdot_udot)},
- "fp16_vector": {"fp32": $(class_count ours "$r2" fp16_vector), "fp16": $(class_count ours16 "$r2" fp16_vector)}}
-EOF
+  ratio=$(ratio_of "$(per_run ours16)" "$(per_run ours)")
+  report egopose fp32 ours fp16 ours16 insn_bench_fp16 \
+    "ratio fp16/fp32: $ratio (target <= 0.6: $(verdict_of "$ratio"); $((SECONDS - start)) s)"
   exit 0
 fi
 for r in "$r1" "$r2"; do
@@ -159,18 +164,6 @@ for r in "$r1" "$r2"; do
   for p in "${pids[@]}"; do wait "$p"; done
   pids=()
 done
-ours_per=$(per_run ours) ort_per=$(per_run ort)
-ratio=$(ratio_of "$ours_per" "$ort_per")
-
-table runtime egopose ours onnxruntime ort
-echo "ratio egopose/onnxruntime: $ratio (target <= 0.6: $(verdict_of "$ratio"); $(sed -n 's/^ort \([^:]*\):.*/ONNX Runtime \1/p' "$out/ort.$r2.log"), $((SECONDS - start)) s)"
-printf '%-14s %16s %16s\n' "R=$r2 process" "SDOT/UDOT" "FP16 vector"
-classes egopose ours
-classes onnxruntime ort
-cat >"$out/insn_bench.json" <<EOF
-{"model": "$model", "cpu": "$cpu", "runs": [$r1, $r2], "threads": 1,
- "egopose_insns": [$(insns ours "$r1"), $(insns ours "$r2")], "onnxruntime_insns": [$(insns ort "$r1"), $(insns ort "$r2")],
- "egopose_per_inference": $ours_per, "onnxruntime_per_inference": $ort_per, "ratio": $ratio,
- "sdot_udot": {"egopose": $(class_count ours "$r2" sdot_udot), "onnxruntime": $(class_count ort "$r2" sdot_udot)},
- "fp16_vector": {"egopose": $(class_count ours "$r2" fp16_vector), "onnxruntime": $(class_count ort "$r2" fp16_vector)}}
-EOF
+ratio=$(ratio_of "$(per_run ours)" "$(per_run ort)")
+report runtime egopose ours onnxruntime ort insn_bench \
+  "ratio egopose/onnxruntime: $ratio (target <= 0.6: $(verdict_of "$ratio"); $(sed -n 's/^ort \([^:]*\):.*/ONNX Runtime \1/p' "$out/ort.$r2.log"), $((SECONDS - start)) s)"
