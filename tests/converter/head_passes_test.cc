@@ -105,11 +105,9 @@ void make_head_graph(bool depthwise, HeadGraph* h) {
   h->dbxy = filled(4, 4000.0f);
   ValueId in_xy = h->x, in_z = h->x;
   if (depthwise) {
-    const ValueId dxy = b.op("Conv", {h->x, b.floats("dxy", {4, 1, 3, 3}, h->dxy), b.floats("dbxy", {4}, h->dbxy)}, "dxy",
-                             {{"pads", {1, 1, 1, 1}}}, {{"group", 4}});
-    const ValueId dz = b.op("Conv", {h->x, b.floats("dz", {4, 1, 3, 3}, h->dz)}, "dz", {{"pads", {1, 1, 1, 1}}}, {{"group", 4}});
-    in_xy = dxy;
-    in_z = dz;
+    in_xy = b.op("Conv", {h->x, b.floats("dxy", {4, 1, 3, 3}, h->dxy), b.floats("dbxy", {4}, h->dbxy)}, "dxy",
+                 {{"pads", {1, 1, 1, 1}}}, {{"group", 4}});
+    in_z = b.op("Conv", {h->x, b.floats("dz", {4, 1, 3, 3}, h->dz)}, "dz", {{"pads", {1, 1, 1, 1}}}, {{"group", 4}});
   }
   const ValueId pxy = b.op("Conv", {in_xy, b.floats("wxy", {18, 4, 1, 1}, h->wxy), b.floats("bxy", {18}, h->bxy)}, "pxy");
   const ValueId pz = b.op("Conv", {in_z, b.floats("wz", {9, 4, 1, 1}, h->wz), b.floats("bz", {9}, h->bz)}, "pz");
