@@ -14,8 +14,6 @@ namespace {
 
 using Elem = float;  // what memory holds
 using Vec = __m256;
-// Vectors of channels the pools sum in one pass over the pixels.
-inline constexpr int kPoolVectors = 4;
 inline constexpr size_t kWidth = 8;
 
 // The first n lanes (0 < n < kWidth) of a partial vector.

@@ -23,8 +23,6 @@ namespace {
 
 using Elem = float;
 using Vec = __m512;
-// Vectors of channels the pools sum in one pass over the pixels.
-inline constexpr int kPoolVectors = 4;
 inline constexpr size_t kWidth = 16;
 
 struct Tail {

@@ -13,8 +13,6 @@ namespace {
 
 using Elem = float;
 using Vec = float32x4_t;
-// Vectors of channels the pools sum in one pass over the pixels.
-inline constexpr int kPoolVectors = 4;
 inline constexpr size_t kWidth = 4;
 
 inline Vec load(const Elem* p) { return vld1q_f32(p); }

@@ -17,8 +17,6 @@ namespace {
 
 using Elem = uint16_t;
 using Vec = float16x8_t;
-// Vectors of channels the pools sum in one pass over the pixels.
-inline constexpr int kPoolVectors = 4;
 inline constexpr size_t kWidth = 8;
 
 inline Vec load(const Elem* p) { return vreinterpretq_f16_u16(vld1q_u16(p)); }

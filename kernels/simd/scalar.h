@@ -15,8 +15,6 @@ namespace {
 
 using Elem = float;
 using Vec = float;
-// Vectors of channels the pools sum in one pass over the pixels.
-inline constexpr int kPoolVectors = 16;
 inline constexpr size_t kWidth = 1;
 
 inline Vec load(const Elem* p) { return *p; }

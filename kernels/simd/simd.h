@@ -49,6 +49,9 @@
 namespace egp::kernels::simd {
 namespace {
 
+// Vectors of channels the pools sum in one pass over the pixels: four, or sixteen single floats.
+inline constexpr int kPoolVectors = kWidth == 1 ? 16 : 4;
+
 inline Vec activate(Vec x, bool swish_it) { return swish_it ? swish(x) : x; }
 
 // y[i] = F(x[i]) for i < n, four independent vectors per step (the exp/divide chain is long;
