@@ -42,6 +42,7 @@ target_include_directories(egp_options INTERFACE ${PROJECT_SOURCE_DIR} ${PROJECT
 
 include(toolchains/dependencies.cmake)
 
+add_subdirectory(base)
 add_subdirectory(runtime)
 add_subdirectory(kernels)
 add_subdirectory(platform)

@@ -33,7 +33,7 @@ add_library(egp_converter STATIC
   emit/egp_writer.cc
 )
 target_link_libraries(egp_converter
-  PUBLIC egp_options egp_format egp_status
+  PUBLIC egp_options egp_format egp_base
   # egp_runtime for plan_arena: the arena figure printed is the runtime's own plan.
   PRIVATE egp_runtime egp_cli_args onnx onnx_proto protobuf::libprotobuf)
 

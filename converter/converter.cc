@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <sys/stat.h>
 
+#include "base/write_file.h"
 #include "converter/emit/egp_writer.h"
 #include "converter/ir/dump.h"
 #include "converter/onnx/onnx_importer.h"
@@ -11,7 +12,6 @@
 #include "runtime/arena_plan.h"
 #include "runtime/format/egp_generated.h"
 #include "runtime/format/file_header.h"
-#include "runtime/write_file.h"
 
 namespace egp {
 

@@ -4,7 +4,7 @@
 
 #include <cstdint>
 
-#include "runtime/format/half_float.h"
+#include "base/half_float.h"
 
 namespace egp::kernels {
 

@@ -1,11 +1,11 @@
 # Platform: file formats, layout helpers, process facts, the pose pipeline around the runtime
 # (pre -> session -> post, tracking, engine, C API) and the egopose CLI.
 add_library(egp_platform STATIC npy_file.cc tensor_layout.cc process_stats.cc)
-target_link_libraries(egp_platform PUBLIC egp_options egp_status)
+target_link_libraries(egp_platform PUBLIC egp_options egp_base)
 
 # Frames and the one-pass crop/resize/convert/normalize into the network input.
 add_library(egp_pre STATIC pre/frame.cc pre/preprocess.cc)
-target_link_libraries(egp_pre PUBLIC egp_options egp_status)
+target_link_libraries(egp_pre PUBLIC egp_options egp_base)
 
 # Its reference twin from stock OpenCV calls, and the CLI's pose pictures: workstation only,
 # never the device library.
@@ -20,7 +20,7 @@ endif()
 
 # Anchors, camera/decoding parameters, box/pose/hand decoding and NMS.
 add_library(egp_post STATIC post/anchors.cc post/camera.cc post/decoder.cc)
-target_link_libraries(egp_post PUBLIC egp_options egp_status Eigen3::Eigen)
+target_link_libraries(egp_post PUBLIC egp_options egp_base Eigen3::Eigen)
 
 # The tracking crop and the One-Euro pose filter.
 add_library(egp_tracking STATIC tracking/crop_tracker.cc tracking/one_euro_filter.cc)
@@ -75,7 +75,7 @@ endif()
 
 # The one argument parser of every egopose subcommand (convert's too, in the converter).
 add_library(egp_cli_args STATIC cli/cli_args.cc)
-target_link_libraries(egp_cli_args PUBLIC egp_options egp_status)
+target_link_libraries(egp_cli_args PUBLIC egp_options egp_base)
 
 add_executable(egopose cli/main.cc cli/run_command.cc cli/network_input.cc cli/bench_command.cc cli/demo_command.cc
                cli/demo_sequence.cc cli/estimate_command.cc cli/overlay_output.cc cli/image_file_check.cc cli/engine_options.cc)

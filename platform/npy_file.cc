@@ -6,8 +6,8 @@
 #include <limits>
 #include <sstream>
 
-#include "runtime/read_file.h"
-#include "runtime/write_file.h"
+#include "base/read_file.h"
+#include "base/write_file.h"
 
 namespace egp {
 namespace {

@@ -12,10 +12,6 @@ add_library(egp_format INTERFACE)
 add_dependencies(egp_format egp_schema)
 target_link_libraries(egp_format INTERFACE egp_options flatbuffers::flatbuffers)
 
-# Status, the guarded whole-file read every input path goes through, and the atomic whole-file write.
-add_library(egp_status STATIC status.cc read_file.cc write_file.cc)
-target_link_libraries(egp_status PUBLIC egp_options)
-
 # The on-device executor: load (Model), prepare and run (Session).
 add_library(egp_runtime STATIC
   mapped_file.cc
@@ -45,7 +41,7 @@ add_library(egp_runtime STATIC
   ops/elementwise_ops.cc
   ops/weighted_sum_op.cc
   ops/copy_op.cc)
-target_link_libraries(egp_runtime PUBLIC egp_options egp_format egp_status egp_kernels egp::xnnpack egp::pthreadpool
+target_link_libraries(egp_runtime PUBLIC egp_options egp_format egp_base egp_kernels egp::xnnpack egp::pthreadpool
                       PRIVATE Threads::Threads)
 if(EGP_WINDOWS_APP)
   # VirtualAllocFromApp (page_memory.cc) is in the memory API set an app links through

@@ -22,7 +22,7 @@
 #include <cstdio>
 #endif
 
-#include "runtime/read_file.h"
+#include "base/read_file.h"
 
 namespace egp {
 

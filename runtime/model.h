@@ -9,9 +9,9 @@
 #include <memory>
 #include <string>
 
+#include "base/status.h"
 #include "runtime/format/egp_generated.h"
 #include "runtime/mapped_file.h"
-#include "runtime/status.h"
 
 namespace egp {
 
@@ -26,7 +26,7 @@ class Model {
   fb::DataType buffer_dtype(int buffer_index) const;
   // The values of a FLOAT32 buffer (nullptr for a FLOAT16 one).
   const float* buffer_floats(int buffer_index) const;
-  // The little-endian halves of a FLOAT16 buffer (runtime/format/half_float.h), 2-byte aligned.
+  // The little-endian halves of a FLOAT16 buffer (base/half_float.h), 2-byte aligned.
   const uint8_t* buffer_data(int buffer_index) const;
   size_t buffer_bytes(int buffer_index) const;
   size_t buffer_elements(int buffer_index) const;

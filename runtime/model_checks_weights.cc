@@ -3,7 +3,7 @@
 // drill), and neither the converter nor PyTorch ever writes one on purpose.
 #include <cstring>
 
-#include "runtime/format/half_float.h"
+#include "base/half_float.h"
 #include "runtime/model_checks.h"
 
 namespace egp::checks {

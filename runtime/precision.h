@@ -5,8 +5,8 @@
 
 #include <string>
 
+#include "base/status.h"
 #include "runtime/model.h"
-#include "runtime/status.h"
 
 namespace egp {
 

@@ -15,10 +15,10 @@
 #include <string>
 #include <vector>
 
+#include "base/status.h"
 #include "runtime/model.h"
 #include "runtime/op_schedule.h"
 #include "runtime/precision.h"
-#include "runtime/status.h"
 #include "runtime/thread_choice.h"
 
 namespace egp {

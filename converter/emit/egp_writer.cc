@@ -7,9 +7,9 @@
 #include <map>
 #include <unordered_map>
 
+#include "base/half_float.h"
 #include "runtime/format/egp_generated.h"
 #include "runtime/format/file_header.h"
-#include "runtime/format/half_float.h"
 #include "runtime/model.h"
 
 namespace egp::convert {

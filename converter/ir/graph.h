@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "base/status.h"
 #include "converter/ir/tensor_data.h"
-#include "runtime/status.h"
 
 namespace egp::convert {
 

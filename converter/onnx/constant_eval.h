@@ -5,8 +5,8 @@
 
 #include <vector>
 
+#include "base/status.h"
 #include "converter/ir/graph.h"
-#include "runtime/status.h"
 
 namespace egp::convert {
 

@@ -5,9 +5,9 @@
 #include <unordered_map>
 #include <utility>
 
+#include "base/read_file.h"
 #include "converter/onnx/shape_inference.h"
 #include "onnx/onnx_pb.h"
-#include "runtime/read_file.h"
 
 namespace egp::convert {
 namespace {

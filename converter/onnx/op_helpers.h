@@ -4,8 +4,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "base/status.h"
 #include "converter/ir/graph.h"
-#include "runtime/status.h"
 
 namespace egp::convert {
 

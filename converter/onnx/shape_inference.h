@@ -3,8 +3,8 @@
 // at import instead of deep inside a pass.
 #pragma once
 
+#include "base/status.h"
 #include "converter/ir/graph.h"
-#include "runtime/status.h"
 
 namespace egp::convert {
 

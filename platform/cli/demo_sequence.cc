@@ -8,9 +8,9 @@
 #include <sstream>
 #include <vector>
 
+#include "base/read_file.h"
 #include "platform/cli/commands.h"
 #include "platform/cli/overlay_output.h"
-#include "runtime/read_file.h"
 
 namespace egp::cli {
 namespace {

@@ -13,11 +13,11 @@
 #include <string>
 #include <vector>
 
+#include "base/read_file.h"
 #include "platform/cli/cli_args.h"
 #include "platform/cli/commands.h"
 #include "platform/cli/overlay_output.h"
 #include "platform/engine/pose_engine.h"
-#include "runtime/read_file.h"
 
 namespace egp::cli {
 namespace {

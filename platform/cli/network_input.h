@@ -3,8 +3,8 @@
 
 #include <string>
 
+#include "base/status.h"
 #include "runtime/session.h"
-#include "runtime/status.h"
 
 namespace egp::cli {
 

@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cctype>
 
+#include "base/read_file.h"
 #include "platform/cli/image_file_check.h"
-#include "runtime/read_file.h"
 #ifdef EGP_HAVE_OVERLAY
 #include <opencv2/imgcodecs.hpp>
 

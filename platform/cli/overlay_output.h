@@ -5,10 +5,10 @@
 #include <string>
 #include <vector>
 
+#include "base/status.h"
 #include "platform/engine/pose_result.h"
 #include "platform/post/camera.h"
 #include "platform/pre/frame.h"
-#include "runtime/status.h"
 
 namespace egp::cli {
 

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "base/status.h"
 #include "platform/engine/pose_result.h"
 #include "platform/post/camera.h"
 #include "platform/post/decoder.h"
@@ -22,7 +23,6 @@
 #include "platform/tracking/one_euro_filter.h"
 #include "runtime/model.h"
 #include "runtime/session.h"
-#include "runtime/status.h"
 
 namespace egp {
 

@@ -7,7 +7,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "runtime/write_file.h"
+#include "base/write_file.h"
 
 namespace egp::overlay {
 namespace {

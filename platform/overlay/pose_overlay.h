@@ -8,10 +8,10 @@
 #include <string>
 #include <vector>
 
+#include "base/status.h"
 #include "platform/engine/pose_result.h"
 #include "platform/post/camera.h"
 #include "platform/pre/frame.h"
-#include "runtime/status.h"
 
 namespace egp::overlay {
 
@@ -36,7 +36,7 @@ const std::vector<std::pair<int, int>>& hand_bones();
 void draw_pose(const PoseResult& result, const CameraIntrinsics& camera, cv::Mat* bgr);
 
 // PNG (or JPEG, by the extension) through OpenCV imgcodecs, written whole through a temporary
-// name (runtime/write_file.h); the error names the path.
+// name (base/write_file.h); the error names the path.
 Status write_image(const std::string& path, const cv::Mat& bgr);
 
 }  // namespace egp::overlay

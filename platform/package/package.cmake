@@ -17,7 +17,7 @@ add_library(egopose::egopose ALIAS egopose_shared)
 
 # libegopose.a: the C API and every static library below it merged into one archive, so a
 # consumer links one file plus the system libraries XNNPACK needs (EGP_STATIC_SYSTEM_LIBS).
-set(EGP_STATIC_PARTS egp_capi egp_engine egp_tracking egp_pre egp_post egp_runtime egp_kernels egp_status)
+set(EGP_STATIC_PARTS egp_capi egp_engine egp_tracking egp_pre egp_post egp_runtime egp_kernels egp_base)
 set(EGP_STATIC_SYSTEM_LIBS XNNPACK pthreadpool cpuinfo)
 set(EGP_STATIC_ARCHIVE ${PROJECT_BINARY_DIR}/lib/${CMAKE_STATIC_LIBRARY_PREFIX}egopose${CMAKE_STATIC_LIBRARY_SUFFIX})
 if(NOT MSVC)

@@ -14,7 +14,7 @@
 #include <cstddef>
 #include <vector>
 
-#include "runtime/status.h"
+#include "base/status.h"
 
 namespace egp {
 

@@ -6,7 +6,7 @@
 #include <sstream>
 #include <vector>
 
-#include "runtime/read_file.h"
+#include "base/read_file.h"
 
 namespace egp {
 namespace {

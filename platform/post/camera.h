@@ -26,7 +26,7 @@
 
 #include <string>
 
-#include "runtime/status.h"
+#include "base/status.h"
 
 namespace egp {
 

@@ -22,9 +22,9 @@
 #include <memory>
 #include <vector>
 
+#include "base/status.h"
 #include "platform/post/anchors.h"
 #include "platform/post/camera.h"
-#include "runtime/status.h"
 
 namespace egp {
 

@@ -17,7 +17,7 @@
 #include <cstdint>
 #include <string>
 
-#include "runtime/status.h"
+#include "base/status.h"
 
 namespace egp {
 

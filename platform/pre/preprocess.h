@@ -25,8 +25,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "base/status.h"
 #include "platform/pre/frame.h"
-#include "runtime/status.h"
 
 namespace egp {
 

@@ -7,9 +7,9 @@
 
 #include <memory>
 
+#include "base/status.h"
 #include "platform/pre/frame.h"
 #include "platform/pre/preprocess.h"
-#include "runtime/status.h"
 
 namespace egp {
 

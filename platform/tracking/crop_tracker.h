@@ -20,9 +20,9 @@
 // The crop is always clamped inside the frame.
 #pragma once
 
+#include "base/status.h"
 #include "platform/post/decoder.h"
 #include "platform/pre/preprocess.h"
-#include "runtime/status.h"
 
 namespace egp {
 

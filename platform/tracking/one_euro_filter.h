@@ -12,7 +12,7 @@
 #include <Eigen/Geometry>
 #include <cstdint>
 
-#include "runtime/status.h"
+#include "base/status.h"
 
 namespace egp {
 

@@ -13,9 +13,9 @@
 #include <memory>
 #include <string>
 
+#include "base/status.h"
 #include "kernels/kernel_table.h"
 #include "runtime/model.h"
-#include "runtime/status.h"
 
 namespace egp {
 

@@ -3,7 +3,7 @@
 #include <cstring>
 #include <vector>
 
-#include "runtime/format/half_float.h"
+#include "base/half_float.h"
 #include "runtime/ops/output_convolution_f32.h"
 
 namespace egp {

@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "base/status.h"
 #include "converter/ir/graph.h"
-#include "runtime/status.h"
 
 namespace egp::test {
 

@@ -6,10 +6,10 @@
 #include <filesystem>
 #include <set>
 
+#include "base/half_float.h"
 #include "converter/converter.h"
 #include "runtime/format/egp_generated.h"
 #include "runtime/format/file_header.h"
-#include "runtime/format/half_float.h"
 #include "tests/converter/converter_test_util.h"
 
 namespace egp::test {

@@ -14,8 +14,8 @@
 #include <string>
 #include <vector>
 
+#include "base/half_float.h"
 #include "kernels/isa.h"
-#include "runtime/format/half_float.h"
 #include "tests/kernels/kernel_test_util.h"
 
 namespace egp::test {

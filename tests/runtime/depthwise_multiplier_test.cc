@@ -10,8 +10,8 @@
 #include <cmath>
 #include <optional>
 
+#include "base/half_float.h"
 #include "runtime/format/file_header.h"
-#include "runtime/format/half_float.h"
 #include "runtime/precision.h"
 #include "runtime/session.h"
 #include "tests/support/egp_builder.h"

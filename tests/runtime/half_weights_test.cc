@@ -8,8 +8,8 @@
 #include <cstring>
 #include <limits>
 
+#include "base/half_float.h"
 #include "runtime/format/file_header.h"
-#include "runtime/format/half_float.h"
 #include "runtime/session.h"
 #include "tests/support/egp_builder.h"
 #include "tests/support/test_random.h"

@@ -14,8 +14,8 @@
 #include <filesystem>
 #include <fstream>
 
+#include "base/read_file.h"
 #include "runtime/mapped_file.h"
-#include "runtime/read_file.h"
 
 namespace egp {
 namespace {

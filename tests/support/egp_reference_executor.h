@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "base/status.h"
 #include "runtime/format/egp_generated.h"
-#include "runtime/status.h"
 
 namespace egp::test {
 

@@ -1,4 +1,4 @@
-#include "runtime/read_file.h"
+#include "base/read_file.h"
 
 #include <cerrno>
 #include <cstdio>

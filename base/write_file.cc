@@ -1,4 +1,4 @@
-#include "runtime/write_file.h"
+#include "base/write_file.h"
 
 #include <cerrno>
 #include <cstdio>
