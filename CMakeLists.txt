@@ -42,6 +42,17 @@ target_include_directories(egp_options INTERFACE ${PROJECT_SOURCE_DIR} ${PROJECT
 
 include(toolchains/dependencies.cmake)
 
+# egopose_version() and egopose --version name the commit at configure time.
+find_package(Git QUIET)
+set(EGP_GIT_HASH unknown)
+if(GIT_FOUND)
+  execute_process(COMMAND ${GIT_EXECUTABLE} rev-parse --short=12 HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                  OUTPUT_VARIABLE git_hash OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET RESULT_VARIABLE git_result)
+  if(git_result EQUAL 0 AND git_hash)
+    set(EGP_GIT_HASH ${git_hash})
+  endif()
+endif()
+
 add_subdirectory(base)
 add_subdirectory(runtime)
 add_subdirectory(kernels)
@@ -49,6 +60,7 @@ add_subdirectory(platform)
 if(EGP_BUILD_CONVERTER)
   add_subdirectory(converter)
 endif()
+add_subdirectory(apps/egopose)
 if(EGP_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

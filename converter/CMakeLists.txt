@@ -1,7 +1,6 @@
 # The ONNX -> .egp converter: a workstation tool (libonnx + protobuf), off for device builds.
 add_library(egp_converter STATIC
   converter.cc
-  convert_command.cc
   ir/tensor_data.cc
   ir/graph.cc
   ir/dump.cc
@@ -35,8 +34,5 @@ add_library(egp_converter STATIC
 target_link_libraries(egp_converter
   PUBLIC egp_options egp_format egp_base
   # egp_runtime for plan_arena: the arena figure printed is the runtime's own plan.
-  PRIVATE egp_runtime egp_cli_args onnx onnx_proto protobuf::libprotobuf)
+  PRIVATE egp_runtime onnx onnx_proto protobuf::libprotobuf)
 
-# Developer entry point; the product binary is `egopose convert` (platform/cli).
-add_executable(egp_convert egp_convert_main.cc)
-target_link_libraries(egp_convert PRIVATE egp_converter)

@@ -1,21 +1,14 @@
-# Platform: file formats, layout helpers, process facts, the pose pipeline around the runtime
-# (pre -> session -> post, tracking, engine, C API) and the egopose CLI.
-add_library(egp_platform STATIC npy_file.cc tensor_layout.cc process_stats.cc)
-target_link_libraries(egp_platform PUBLIC egp_options egp_base)
+# Platform: the library that goes into an app, the pose pipeline around the runtime
+# (pre -> session -> post, tracking, engine, C API). The egopose CLI is apps/egopose.
 
 # Frames and the one-pass crop/resize/convert/normalize into the network input.
 add_library(egp_pre STATIC pre/frame.cc pre/preprocess.cc)
 target_link_libraries(egp_pre PUBLIC egp_options egp_base)
 
-# Its reference twin from stock OpenCV calls, and the CLI's pose pictures: workstation only,
-# never the device library.
+# Its reference twin from stock OpenCV calls: workstation only, never the device library.
 if(EGP_HAVE_OPENCV)
   add_library(egp_pre_opencv_ref STATIC pre/preprocess_ref_opencv.cc)
   target_link_libraries(egp_pre_opencv_ref PUBLIC egp_pre egp::opencv_imgproc)
-endif()
-if(TARGET egp::opencv_imgcodecs)
-  add_library(egp_overlay STATIC overlay/pose_overlay.cc)
-  target_link_libraries(egp_overlay PUBLIC egp_engine egp::opencv_imgcodecs)
 endif()
 
 # Anchors, camera/decoding parameters, box/pose/hand decoding and NMS.
@@ -40,17 +33,8 @@ target_link_libraries(egopose_shared PRIVATE egp_engine)
 target_compile_definitions(egopose_shared PRIVATE EGOPOSE_BUILDING_DLL=1)
 set_target_properties(egopose_shared PROPERTIES OUTPUT_NAME egopose CXX_VISIBILITY_PRESET hidden
                       VISIBILITY_INLINES_HIDDEN ON)
-# egopose_version() and egopose --version: the version, the commit at configure time (and, for
-# the library, which XNNPACK is linked).
-find_package(Git QUIET)
-set(EGP_GIT_HASH unknown)
-if(GIT_FOUND)
-  execute_process(COMMAND ${GIT_EXECUTABLE} rev-parse --short=12 HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-                  OUTPUT_VARIABLE git_hash OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET RESULT_VARIABLE git_result)
-  if(git_result EQUAL 0 AND git_hash)
-    set(EGP_GIT_HASH ${git_hash})
-  endif()
-endif()
+# egopose_version(): the version, the commit at configure time (EGP_GIT_HASH) and which XNNPACK
+# is linked.
 if(WIN32)
   # ARM64 links XNNPACK's AArch64 assembly (tools/build_windows_deps.sh); x86 XNNPACK has none.
   if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(aarch64|arm64|ARM64)$")
@@ -72,25 +56,5 @@ if(CMAKE_SYSTEM_NAME STREQUAL "Linux" OR CMAKE_SYSTEM_NAME STREQUAL "Android")
   target_link_options(egopose_shared PRIVATE -Wl,--exclude-libs,ALL -Wl,--version-script=${egp_exports_map})
   set_target_properties(egopose_shared PROPERTIES LINK_DEPENDS ${egp_exports_map})
 endif()
-
-# The one argument parser of every egopose subcommand (convert's too, in the converter).
-add_library(egp_cli_args STATIC cli/cli_args.cc)
-target_link_libraries(egp_cli_args PUBLIC egp_options egp_base)
-
-add_executable(egopose cli/main.cc cli/run_command.cc cli/network_input.cc cli/bench_command.cc cli/demo_command.cc
-               cli/demo_sequence.cc cli/estimate_command.cc cli/overlay_output.cc cli/image_file_check.cc cli/engine_options.cc)
-target_link_libraries(egopose PRIVATE egp_cli_args egp_platform egp_runtime egp_engine)
-target_compile_definitions(egopose PRIVATE EGP_DEFAULT_MODEL_DIR="${EGP_MODELS_DIR}"
-                           EGP_VERSION_STRING="${PROJECT_VERSION}" EGP_GIT_HASH="${EGP_GIT_HASH}")
-if(TARGET egp_overlay)
-  target_link_libraries(egopose PRIVATE egp_overlay)
-  target_compile_definitions(egopose PRIVATE EGP_HAVE_OVERLAY=1)
-endif()
-if(EGP_BUILD_CONVERTER)
-  target_link_libraries(egopose PRIVATE egp_converter)
-  target_compile_definitions(egopose PRIVATE EGP_HAVE_CONVERTER=1)
-endif()
-# The CLI lands at <build dir>/egopose.
-set_target_properties(egopose PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
 include(package/package.cmake)

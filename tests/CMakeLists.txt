@@ -3,7 +3,7 @@ include(doctest)
 # Shared by every C++ test binary: doctest main, seeded RNG, .egp builder, npy reader.
 add_library(egp_test_support STATIC support/doctest_main.cc support/egp_builder.cc support/egp_reference_executor.cc
             support/tiny_graphs.cc support/session_run.cc)
-target_link_libraries(egp_test_support PUBLIC egp_options egp_format egp_platform doctest::doctest)
+target_link_libraries(egp_test_support PUBLIC egp_options egp_format egp_cli_support doctest::doctest)
 
 # Where the exported models live (tools/export_test_models.py); tests that need one fail with a
 # message naming the exporter when it is missing.
@@ -277,7 +277,7 @@ ls '${EGP_CONVERTED_DIR}' | grep -c egp")
     add_test(NAME cortex_a76/kernels_f16 COMMAND egp_kernel_tests "--test-case=f16:*")
     set_tests_properties(cortex_a76/kernels_f16 PROPERTIES ENVIRONMENT "${EGP_A76_ENV}" LABELS cortex_a76)
     add_executable(egp_fp16_arithmetic_tests runtime/fp16_arithmetic_test.cc)
-    target_link_libraries(egp_fp16_arithmetic_tests PRIVATE egp_test_support egp_runtime egp_platform)
+    target_link_libraries(egp_fp16_arithmetic_tests PRIVATE egp_test_support egp_runtime egp_cli_support)
     target_compile_definitions(egp_fp16_arithmetic_tests PRIVATE EGP_SHIPPED_MODEL="${PROJECT_SOURCE_DIR}/models/egopose_syndrill.egp")
     # Rendered frames of the shipped model's data, by the host's Python renderer.
     set(fp16_inputs ${CMAKE_BINARY_DIR}/fp16_rendered_inputs)

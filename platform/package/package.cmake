@@ -1,8 +1,8 @@
 # Installing egopose as a library: egopose.h, libegopose (shared, with SOVERSION, and static),
-# the CLI, egoposeConfig.cmake + egoposeConfigVersion.cmake (target egopose::egopose, the shared
-# library; egopose::egopose_static) and egopose.pc. Through add_subdirectory the same
-# egopose::egopose target exists. Consumers get the include directory and nothing else: no
-# warning flags, no Eigen, no private dependency.
+# egoposeConfig.cmake + egoposeConfigVersion.cmake (target egopose::egopose, the shared library;
+# egopose::egopose_static) and egopose.pc; apps/egopose installs the CLI beside them. Through
+# add_subdirectory the same egopose::egopose target exists. Consumers get the include directory
+# and nothing else: no warning flags, no Eigen, no private dependency.
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
@@ -46,7 +46,6 @@ install(TARGETS egopose_shared EXPORT egoposeTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(FILES ${PROJECT_SOURCE_DIR}/platform/egopose.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(TARGETS egopose RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(EXPORT egoposeTargets NAMESPACE egopose:: DESTINATION ${EGP_CMAKE_INSTALL_DIR})
 
 configure_package_config_file(${EGP_PACKAGE_DIR}/egoposeConfig.cmake.in ${PROJECT_BINARY_DIR}/egoposeConfig.cmake

@@ -22,7 +22,7 @@ egp_add_test_binary(egp_converter_tests
   gate_test.cc
   network_test.cc)
 # onnx_proto: tests that edit an export (a NaN weight) before converting it.
-target_link_libraries(egp_converter_tests PRIVATE egp_converter egp_platform egp_base onnx_proto protobuf::libprotobuf)
+target_link_libraries(egp_converter_tests PRIVATE egp_converter egp_convert_command egp_cli_support egp_base onnx_proto protobuf::libprotobuf)
 target_compile_definitions(egp_converter_tests PRIVATE EGP_PASS_MODELS_DIR="${EGP_PASS_MODELS_DIR}")
 add_dependencies(egp_converter_tests egp_pass_models)
 

@@ -7,9 +7,9 @@
 #include <cstdlib>
 #include <filesystem>
 
+#include "apps/egopose/npy_file.h"
 #include "converter/onnx/onnx_importer.h"
 #include "converter/passes/passes.h"
-#include "platform/npy_file.h"
 #include "tests/support/egp_reference_executor.h"
 
 namespace egp::test {

@@ -13,7 +13,7 @@
 
 #include <unistd.h>
 
-#include "converter/convert_command.h"
+#include "apps/egopose/convert_command.h"
 #include "converter/converter.h"
 #include "converter/emit/egp_writer.h"
 #include "converter/onnx/onnx_importer.h"

@@ -11,9 +11,9 @@
 #include <string>
 #include <vector>
 
+#include "apps/egopose/npy_file.h"
+#include "apps/egopose/tensor_layout.h"
 #include "platform/engine/pose_engine.h"
-#include "platform/npy_file.h"
-#include "platform/tensor_layout.h"
 #include "tests/platform/frame_gen.h"
 #include "tests/platform/pose_test_graph.h"
 #include "tests/support/test_random.h"

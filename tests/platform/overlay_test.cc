@@ -8,7 +8,7 @@
 #include <opencv2/imgproc.hpp>
 #include <vector>
 
-#include "platform/overlay/pose_overlay.h"
+#include "apps/egopose/pose_overlay.h"
 
 namespace egp::overlay {
 namespace {

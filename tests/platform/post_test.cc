@@ -17,7 +17,7 @@
 #include <string>
 #include <vector>
 
-#include "platform/npy_file.h"
+#include "apps/egopose/npy_file.h"
 #include "platform/post/anchors.h"
 #include "platform/post/camera.h"
 #include "platform/post/decoder.h"

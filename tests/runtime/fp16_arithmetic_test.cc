@@ -23,7 +23,7 @@
 #include <string>
 #include <vector>
 
-#include "platform/npy_file.h"
+#include "apps/egopose/npy_file.h"
 #include "runtime/session.h"
 #include "tests/support/egp_builder.h"
 

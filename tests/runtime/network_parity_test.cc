@@ -10,8 +10,8 @@
 #include <filesystem>
 #include <map>
 
-#include "platform/npy_file.h"
-#include "platform/tensor_layout.h"
+#include "apps/egopose/npy_file.h"
+#include "apps/egopose/tensor_layout.h"
 #include "runtime/session.h"
 
 namespace egp {

@@ -3,9 +3,9 @@
 #include <cstdio>
 #include <cstring>
 
-#include "platform/cli/commands.h"
+#include "apps/egopose/commands.h"
 #ifdef EGP_HAVE_CONVERTER
-#include "converter/convert_command.h"
+#include "apps/egopose/convert_command.h"
 #endif
 
 namespace {

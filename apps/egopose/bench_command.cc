@@ -11,12 +11,12 @@
 #include <thread>
 #include <vector>
 
+#include "apps/egopose/cli_args.h"
+#include "apps/egopose/commands.h"
+#include "apps/egopose/network_input.h"
+#include "apps/egopose/process_stats.h"
 #include "kernels/isa.h"
 #include "kernels/kernel_table.h"
-#include "platform/cli/cli_args.h"
-#include "platform/cli/commands.h"
-#include "platform/cli/network_input.h"
-#include "platform/process_stats.h"
 #include "runtime/session.h"
 
 namespace egp::cli {

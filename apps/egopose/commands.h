@@ -2,7 +2,7 @@
 // code; each prints its own errors to stderr.
 #pragma once
 
-#include "platform/cli/cli_args.h"
+#include "apps/egopose/cli_args.h"
 #include "platform/engine/pose_engine.h"
 #include "runtime/precision.h"
 

@@ -1,4 +1,4 @@
-#include "platform/npy_file.h"
+#include "apps/egopose/npy_file.h"
 
 #include <cerrno>
 #include <cstdlib>

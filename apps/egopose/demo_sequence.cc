@@ -1,4 +1,4 @@
-#include "platform/cli/demo_sequence.h"
+#include "apps/egopose/demo_sequence.h"
 
 #include <Eigen/Core>
 #include <algorithm>
@@ -8,9 +8,9 @@
 #include <sstream>
 #include <vector>
 
+#include "apps/egopose/commands.h"
+#include "apps/egopose/overlay_output.h"
 #include "base/read_file.h"
-#include "platform/cli/commands.h"
-#include "platform/cli/overlay_output.h"
 
 namespace egp::cli {
 namespace {

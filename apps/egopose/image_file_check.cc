@@ -1,4 +1,4 @@
-#include "platform/cli/image_file_check.h"
+#include "apps/egopose/image_file_check.h"
 
 #include <array>
 #include <cstring>

@@ -1,11 +1,11 @@
-#include "converter/convert_command.h"
+#include "apps/egopose/convert_command.h"
 
 #include <cstdio>
 #include <string>
 
+#include "apps/egopose/cli_args.h"
 #include "converter/converter.h"
 #include "converter/ir/dump.h"
-#include "platform/cli/cli_args.h"
 
 namespace egp {
 namespace {

@@ -22,10 +22,10 @@
 #include <thread>
 #include <vector>
 
-#include "platform/cli/cli_args.h"
-#include "platform/cli/commands.h"
-#include "platform/cli/demo_sequence.h"
-#include "platform/cli/overlay_output.h"
+#include "apps/egopose/cli_args.h"
+#include "apps/egopose/commands.h"
+#include "apps/egopose/demo_sequence.h"
+#include "apps/egopose/overlay_output.h"
 #include "platform/engine/async_pose_engine.h"
 #include "platform/engine/pose_engine.h"
 

@@ -5,11 +5,11 @@
 #include <set>
 #include <vector>
 
-#include "platform/cli/cli_args.h"
-#include "platform/cli/commands.h"
-#include "platform/cli/network_input.h"
-#include "platform/npy_file.h"
-#include "platform/tensor_layout.h"
+#include "apps/egopose/cli_args.h"
+#include "apps/egopose/commands.h"
+#include "apps/egopose/network_input.h"
+#include "apps/egopose/npy_file.h"
+#include "apps/egopose/tensor_layout.h"
 #include "runtime/output_name.h"
 #include "runtime/session.h"
 

@@ -13,10 +13,10 @@
 #include <string>
 #include <vector>
 
+#include "apps/egopose/cli_args.h"
+#include "apps/egopose/commands.h"
+#include "apps/egopose/overlay_output.h"
 #include "base/read_file.h"
-#include "platform/cli/cli_args.h"
-#include "platform/cli/commands.h"
-#include "platform/cli/overlay_output.h"
 #include "platform/engine/pose_engine.h"
 
 namespace egp::cli {

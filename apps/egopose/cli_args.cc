@@ -1,4 +1,4 @@
-#include "platform/cli/cli_args.h"
+#include "apps/egopose/cli_args.h"
 
 #include <cerrno>
 #include <cstdio>

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <cstdlib>
 
-#include "platform/cli/commands.h"
+#include "apps/egopose/commands.h"
 
 namespace egp::cli {
 

@@ -1,10 +1,10 @@
-#include "platform/cli/network_input.h"
+#include "apps/egopose/network_input.h"
 
 #include <cmath>
 #include <vector>
 
-#include "platform/npy_file.h"
-#include "platform/tensor_layout.h"
+#include "apps/egopose/npy_file.h"
+#include "apps/egopose/tensor_layout.h"
 
 namespace egp::cli {
 

@@ -1,4 +1,4 @@
-#include "platform/tensor_layout.h"
+#include "apps/egopose/tensor_layout.h"
 
 namespace egp {
 

@@ -1,4 +1,4 @@
-// The CLI's pictures: a PNG/JPEG of a frame with its pose drawn on it (platform/overlay), and
+// The CLI's pictures: a PNG/JPEG of a frame with its pose drawn on it (pose_overlay.h), and
 // reading PNG/JPEG camera frames. With OpenCV (the workstation CLI); a build without it says so.
 #pragma once
 

@@ -1,4 +1,4 @@
-#include "platform/process_stats.h"
+#include "apps/egopose/process_stats.h"
 
 #include <cstdio>
 #include <cstring>

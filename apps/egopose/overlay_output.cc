@@ -1,14 +1,14 @@
-#include "platform/cli/overlay_output.h"
+#include "apps/egopose/overlay_output.h"
 
 #include <algorithm>
 #include <cctype>
 
+#include "apps/egopose/image_file_check.h"
 #include "base/read_file.h"
-#include "platform/cli/image_file_check.h"
 #ifdef EGP_HAVE_OVERLAY
 #include <opencv2/imgcodecs.hpp>
 
-#include "platform/overlay/pose_overlay.h"
+#include "apps/egopose/pose_overlay.h"
 #endif
 
 namespace egp::cli {

@@ -1,4 +1,4 @@
-#include "platform/overlay/pose_overlay.h"
+#include "apps/egopose/pose_overlay.h"
 
 #include <cmath>
 #include <cstdio>
