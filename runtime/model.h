@@ -33,7 +33,6 @@ class Model {
   // True when any weight buffer is FLOAT16 (`egopose convert --precision fp16`).
   bool has_half_weights() const { return has_half_weights_; }
   size_t weights_bytes() const { return weights_size_; }
-  size_t file_bytes() const { return file_->size(); }
   // Maps a weight buffer's pages in one go before it is packed.
   void prefetch_buffer(int buffer_index) const;
   // Drops the pages of a weight buffer once XNNPACK has packed its own copy.

@@ -13,6 +13,7 @@
 
 #include "apps/egopose/cli_args.h"
 #include "apps/egopose/commands.h"
+#include "apps/egopose/median.h"
 #include "apps/egopose/network_input.h"
 #include "apps/egopose/process_stats.h"
 #include "kernels/isa.h"
@@ -27,12 +28,6 @@ double ms_since(Clock::time_point t) { return std::chrono::duration<double, std:
 
 // The kernels the session runs: the detected ISA unless EGP_FORCE_ISA picked another.
 const char* isa_in_use() { return kernels::isa_name(kernels::best_kernel_table().isa); }
-
-double median(std::vector<double> v) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
-}
 
 // --alternate: the timed frames ran on N threads and 1 in turn.
 struct AlternateResult {

@@ -25,6 +25,7 @@
 #include "apps/egopose/cli_args.h"
 #include "apps/egopose/commands.h"
 #include "apps/egopose/demo_sequence.h"
+#include "apps/egopose/median.h"
 #include "apps/egopose/overlay_output.h"
 #include "platform/engine/async_pose_engine.h"
 #include "platform/engine/pose_engine.h"
@@ -84,25 +85,13 @@ class SampleSequence {
     }
     (void)make_frame(PixelFormat::kNv12, kWidth, kHeight, 0, nv12_.data(), nv12_.size(), &frame_);
     frame_.timestamp_ns = static_cast<int64_t>(std::llround(t * 1e9));
-    blob_x_ = cx;
-    blob_y_ = cy;
     return frame_;
   }
-  double blob_x() const { return blob_x_; }
-  double blob_y() const { return blob_y_; }
 
  private:
   std::vector<uint8_t> nv12_;
   Frame frame_;
-  double blob_x_ = 0, blob_y_ = 0;
 };
-
-double median(std::vector<double> v) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
 
 void print_frame(int f, const PoseResult& r) {
   if (r.detected) {

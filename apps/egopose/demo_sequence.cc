@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "apps/egopose/commands.h"
+#include "apps/egopose/median.h"
 #include "apps/egopose/overlay_output.h"
 #include "base/read_file.h"
 
@@ -57,13 +58,6 @@ Status read_frame(const std::string& path, std::vector<uint8_t>* pixels) {
     return invalid_argument(path + " has " + std::to_string(pixels->size()) + " bytes; a 896x504 RGB frame has " +
                             std::to_string(need));
   return Status();
-}
-
-double median(std::vector<double> v) {
-  if (v.empty()) return NAN;
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
 struct Errors {
@@ -137,7 +131,7 @@ Status run_pass(const std::string& model_path, const std::string& dir, const std
               "false detections on %d of the %d away frames; median error over the detections in view: "
               "rotation %.1f deg, translation %.1f mm, hand %.1f mm; median %.1f ms per frame\n",
               tracking ? "on" : "off", truth.size(), visible, detected, visible - detected, false_detections, away,
-              median(rot), median(trans), median(hand), median(total_ms));
+              median(rot, NAN), median(trans, NAN), median(hand, NAN), median(total_ms, NAN));
   return Status();
 }
 
