@@ -62,6 +62,22 @@ TensorView make_view(const fb::Tensor& t, float* data) {
   return v;
 }
 
+// The request itself: a thread count in range, a model with one input, output names it has
+// (their indices in *wanted; empty for every output).
+Status check_request(const Model& model, const SessionOptions& options, std::vector<int>* wanted) {
+  if (options.threads < 0 || options.threads > kMaxSessionThreads)
+    return invalid_argument("threads must be 0 (automatic) or 1.." + std::to_string(kMaxSessionThreads) + ", got " +
+                            std::to_string(options.threads));
+  const fb::Model& g = model.graph();
+  if (g.inputs()->size() != 1) return unsupported("the model has " + std::to_string(g.inputs()->size()) + " inputs; sessions take exactly one");
+  for (const std::string& name : options.outputs) {
+    const int i = model.find_output(name);
+    if (i < 0) return invalid_argument("the model has no output named '" + name + "'");
+    wanted->push_back(i);
+  }
+  return Status();
+}
+
 }  // namespace
 
 int effective_threads(int requested) {
@@ -82,17 +98,8 @@ Session::~Session() {
 }
 
 Status Session::create(const Model& model, const SessionOptions& options, std::unique_ptr<Session>* out) {
-  if (options.threads < 0 || options.threads > kMaxSessionThreads)
-    return invalid_argument("threads must be 0 (automatic) or 1.." + std::to_string(kMaxSessionThreads) + ", got " +
-                            std::to_string(options.threads));
-  const fb::Model& g = model.graph();
-  if (g.inputs()->size() != 1) return unsupported("the model has " + std::to_string(g.inputs()->size()) + " inputs; sessions take exactly one");
   std::vector<int> wanted;
-  for (const std::string& name : options.outputs) {
-    const int i = model.find_output(name);
-    if (i < 0) return invalid_argument("the model has no output named '" + name + "'");
-    wanted.push_back(i);
-  }
+  EGP_RETURN_IF_ERROR(check_request(model, options, &wanted));
   Precision precision = Precision::kFp32;
   EGP_RETURN_IF_ERROR(resolve_precision(options.precision, model, &precision));
   EGP_RETURN_IF_ERROR(ensure_xnnpack_initialized());
@@ -100,18 +107,8 @@ Status Session::create(const Model& model, const SessionOptions& options, std::u
   std::unique_ptr<Session> s(new Session());
   s->model_ = &model;
   s->precision_ = precision;
-  s->threads_ = effective_threads(options.threads);
-  const ThreadChoice::Mode mode = options.alternate_threads ? ThreadChoice::Mode::kAlternate
-                                  : options.adapt_threads     ? ThreadChoice::Mode::kAdaptive
-                                                              : ThreadChoice::Mode::kFixed;
-  s->thread_choice_ = ThreadChoice(s->threads_, mode);
   s->profile_ = options.profile;
-  for (int c = 0; c < s->thread_choice_.candidate_count(); ++c) {
-    const int n = s->thread_choice_.threads_of(c);
-    if (n == 1) continue;
-    s->pools_[static_cast<size_t>(c)] = pthreadpool_create(static_cast<size_t>(n));
-    if (!s->pools_[static_cast<size_t>(c)]) return internal_error("cannot create a thread pool of " + std::to_string(n));
-  }
+  EGP_RETURN_IF_ERROR(s->create_pools(options));
   // Operators take their pool at run time; creation needs none.
   pthreadpool_t creation_pool = s->pools_[0];
 
@@ -119,54 +116,102 @@ Status Session::create(const Model& model, const SessionOptions& options, std::u
   plan_options.threads = s->threads_;
   plan_options.element_bytes = precision == Precision::kFp16 ? 2 : 4;
   plan_options.count_cross_thread_writes = options.profile;
-  const ArenaPlan plan = plan_arena(g, wanted, plan_options);
-  s->arena_bytes_ = plan.arena_bytes;
-  s->cross_thread_write_bytes_ = plan.cross_thread_write_bytes;
-  s->cross_thread_write_bytes_by_size_ = plan.cross_thread_write_bytes_by_size;
-  // Faulted in now, at prepare, so the first run does not pay for it.
-  s->arena_ = static_cast<float*>(allocate_pages(plan.arena_bytes, /*populate=*/true));
-  if (!s->arena_ && plan.arena_bytes) return Status(StatusCode::kOutOfMemory, "cannot allocate the arena of " + std::to_string(plan.arena_bytes) + " bytes");
-  std::vector<float*> tensor_data(g.tensors()->size(), nullptr);
-  for (size_t t = 0; t < tensor_data.size(); ++t)
-    if (plan.tensor_offset[t] >= 0) tensor_data[t] = reinterpret_cast<float*>(reinterpret_cast<char*>(s->arena_) + plan.tensor_offset[t]);
-  std::vector<float*> io_data = tensor_data;  // the fp32 input and output, whatever the precision
-  if (precision == Precision::kFp16) {
-    s->half_boundary_ = std::make_unique<HalfBoundary>();
-    EGP_RETURN_IF_ERROR(s->half_boundary_->prepare(g, &tensor_data, &io_data, creation_pool));
-  }
+  const ArenaPlan plan = plan_arena(model.graph(), wanted, plan_options);
+  std::vector<float*> tensor_data, io_data;
+  EGP_RETURN_IF_ERROR(s->allocate_arena(plan, creation_pool, &tensor_data, &io_data));
 
   const size_t xnn_bytes_before = xnnpack_memory_stats().live_bytes;
+  EGP_RETURN_IF_ERROR(s->prepare_ops(plan, tensor_data, creation_pool));
+  s->take_steps(plan);
+  EGP_RETURN_IF_ERROR(s->allocate_scratch(creation_pool));
+  s->packed_weight_bytes_ = xnnpack_memory_stats().live_bytes - xnn_bytes_before;
+  s->op_ms_.assign(s->ops_.size(), 0.0);
+
+  // Prepare ran on the largest pool, whose workers would spin on after it; frames start on one
+  // thread, so they would spin on into the first frames too, beside the app.
+  for (pthreadpool_t pool : s->pools_) yield_pool_workers(pool);
+
+  s->bind_input_and_outputs(io_data);
+  *out = std::move(s);
+  return Status();
+}
+
+Status Session::create_pools(const SessionOptions& options) {
+  threads_ = effective_threads(options.threads);
+  const ThreadChoice::Mode mode = options.alternate_threads ? ThreadChoice::Mode::kAlternate
+                                  : options.adapt_threads     ? ThreadChoice::Mode::kAdaptive
+                                                              : ThreadChoice::Mode::kFixed;
+  thread_choice_ = ThreadChoice(threads_, mode);
+  for (int c = 0; c < thread_choice_.candidate_count(); ++c) {
+    const int n = thread_choice_.threads_of(c);
+    if (n == 1) continue;
+    pools_[static_cast<size_t>(c)] = pthreadpool_create(static_cast<size_t>(n));
+    if (!pools_[static_cast<size_t>(c)]) return internal_error("cannot create a thread pool of " + std::to_string(n));
+  }
+  return Status();
+}
+
+Status Session::allocate_arena(const ArenaPlan& plan, pthreadpool_t pool, std::vector<float*>* tensor_data,
+                               std::vector<float*>* io_data) {
+  const fb::Model& g = model_->graph();
+  arena_bytes_ = plan.arena_bytes;
+  cross_thread_write_bytes_ = plan.cross_thread_write_bytes;
+  cross_thread_write_bytes_by_size_ = plan.cross_thread_write_bytes_by_size;
+  // Faulted in now, at prepare, so the first run does not pay for it.
+  arena_ = static_cast<float*>(allocate_pages(plan.arena_bytes, /*populate=*/true));
+  if (!arena_ && plan.arena_bytes) return Status(StatusCode::kOutOfMemory, "cannot allocate the arena of " + std::to_string(plan.arena_bytes) + " bytes");
+  tensor_data->assign(g.tensors()->size(), nullptr);
+  for (size_t t = 0; t < tensor_data->size(); ++t)
+    if (plan.tensor_offset[t] >= 0) (*tensor_data)[t] = reinterpret_cast<float*>(reinterpret_cast<char*>(arena_) + plan.tensor_offset[t]);
+  *io_data = *tensor_data;  // the fp32 input and output, whatever the precision
+  if (precision_ == Precision::kFp16) {
+    half_boundary_ = std::make_unique<HalfBoundary>();
+    EGP_RETURN_IF_ERROR(half_boundary_->prepare(g, tensor_data, io_data, pool));
+  }
+  return Status();
+}
+
+Status Session::prepare_ops(const ArenaPlan& plan, const std::vector<float*>& tensor_data, pthreadpool_t pool) {
+  const fb::Model& g = model_->graph();
   const kernels::KernelTable& kernel_table = kernels::best_kernel_table();
   for (uint32_t i = 0; i < g.ops()->size(); ++i) {
     if (!plan.op_enabled[i]) continue;
-    OpContext ctx{&model, g.ops()->Get(i), tensor_data.data(), creation_pool, &kernel_table};
-    ctx.half = precision == Precision::kFp16;
+    OpContext ctx{model_, g.ops()->Get(i), tensor_data.data(), pool, &kernel_table};
+    ctx.half = precision_ == Precision::kFp16;
     ctx.half_kernels = &kernels::best_half_kernel_table();
     std::unique_ptr<PreparedOp> op;
     EGP_RETURN_IF_ERROR(create_prepared_op(ctx, &op));
-    s->ops_.push_back(std::move(op));
-    s->op_type_.push_back(static_cast<int>(ctx.op->params_type()));
+    ops_.push_back(std::move(op));
+    op_type_.push_back(static_cast<int>(ctx.op->params_type()));
   }
+  return Status();
+}
+
+void Session::take_steps(const ArenaPlan& plan) {
+  const fb::Model& g = model_->graph();
   std::vector<uint32_t> prepared_index(g.ops()->size(), 0);
   for (uint32_t i = 0, k = 0; i < g.ops()->size(); ++i)
     if (plan.op_enabled[i]) prepared_index[i] = k++;
-  s->steps_ = plan.schedule.steps;
+  steps_ = plan.schedule.steps;
   double total_cost = 0;
-  for (const OpStep& step : s->steps_) {
+  for (const OpStep& step : steps_) {
     for (uint32_t op : step.ops) total_cost += static_cast<double>(op_cost(*g.ops()->Get(op), g));
-    s->cost_share_after_step_.push_back(total_cost);
+    cost_share_after_step_.push_back(total_cost);
   }
-  for (double& share : s->cost_share_after_step_) share = total_cost > 0 ? share / total_cost : 1.0;
-  s->reference_ms_after_step_.assign(s->steps_.size(), 0.0);
-  s->frame_ms_after_step_.assign(s->steps_.size(), 0.0);
-  for (OpStep& step : s->steps_) {
+  for (double& share : cost_share_after_step_) share = total_cost > 0 ? share / total_cost : 1.0;
+  reference_ms_after_step_.assign(steps_.size(), 0.0);
+  frame_ms_after_step_.assign(steps_.size(), 0.0);
+  for (OpStep& step : steps_) {
     for (uint32_t& op : step.ops) op = prepared_index[op];
-    s->chain_status_.resize(std::max(s->chain_status_.size(), step.chain_count()));
+    chain_status_.resize(std::max(chain_status_.size(), step.chain_count()));
   }
+}
+
+Status Session::allocate_scratch(pthreadpool_t pool) {
   // One scratch block for all ops, except that chains side by side each get their own part.
-  std::vector<size_t> scratch_offset(s->ops_.size(), 0);
+  std::vector<size_t> scratch_offset(ops_.size(), 0);
   size_t scratch_bytes = 0;
-  for (const OpStep& step : s->steps_) {
+  for (const OpStep& step : steps_) {
     size_t used = 0;
     const size_t chains = std::max<size_t>(1, step.chain_count());
     for (size_t k = 0; k < chains; ++k) {
@@ -175,35 +220,30 @@ Status Session::create(const Model& model, const SessionOptions& options, std::u
       size_t part = 0;
       for (uint32_t j = begin; j < end; ++j) {
         scratch_offset[step.ops[j]] = used;
-        part = std::max(part, s->ops_[step.ops[j]]->scratch_bytes());
+        part = std::max(part, ops_[step.ops[j]]->scratch_bytes());
       }
       used += (part + kArenaAlignment - 1) / kArenaAlignment * kArenaAlignment;
     }
     scratch_bytes = std::max(scratch_bytes, used);
   }
-  if (scratch_bytes) {
-    s->scratch_ = allocate_pages(scratch_bytes, /*populate=*/true);
-    if (!s->scratch_) return Status(StatusCode::kOutOfMemory, "cannot allocate the ops' scratch of " + std::to_string(scratch_bytes) + " bytes");
-    s->scratch_bytes_ = scratch_bytes;
-    for (size_t i = 0; i < s->ops_.size(); ++i)
-      if (s->ops_[i]->scratch_bytes())
-        EGP_RETURN_IF_ERROR(s->ops_[i]->bind_scratch(static_cast<char*>(s->scratch_) + scratch_offset[i], creation_pool));
-  }
-  s->packed_weight_bytes_ = xnnpack_memory_stats().live_bytes - xnn_bytes_before;
-  s->op_ms_.assign(s->ops_.size(), 0.0);
-
-  // Prepare ran on the largest pool, whose workers would spin on after it; frames start on one
-  // thread, so they would spin on into the first frames too, beside the app.
-  for (pthreadpool_t pool : s->pools_) yield_pool_workers(pool);
-
-  const int32_t in = g.inputs()->Get(0);
-  s->input_ = make_view(model.tensor(in), io_data[static_cast<size_t>(in)]);
-  for (int32_t t : *g.outputs()) {
-    TensorView v = make_view(model.tensor(t), io_data[static_cast<size_t>(t)]);
-    s->outputs_.push_back(std::move(v));
-  }
-  *out = std::move(s);
+  if (!scratch_bytes) return Status();
+  scratch_ = allocate_pages(scratch_bytes, /*populate=*/true);
+  if (!scratch_) return Status(StatusCode::kOutOfMemory, "cannot allocate the ops' scratch of " + std::to_string(scratch_bytes) + " bytes");
+  scratch_bytes_ = scratch_bytes;
+  for (size_t i = 0; i < ops_.size(); ++i)
+    if (ops_[i]->scratch_bytes())
+      EGP_RETURN_IF_ERROR(ops_[i]->bind_scratch(static_cast<char*>(scratch_) + scratch_offset[i], pool));
   return Status();
+}
+
+void Session::bind_input_and_outputs(const std::vector<float*>& io_data) {
+  const fb::Model& g = model_->graph();
+  const int32_t in = g.inputs()->Get(0);
+  input_ = make_view(model_->tensor(in), io_data[static_cast<size_t>(in)]);
+  for (int32_t t : *g.outputs()) {
+    TensorView v = make_view(model_->tensor(t), io_data[static_cast<size_t>(t)]);
+    outputs_.push_back(std::move(v));
+  }
 }
 
 Status Session::run(const float* nhwc_input, size_t elements) {

@@ -25,6 +25,7 @@ namespace egp {
 
 class PreparedOp;
 class HalfBoundary;
+struct ArenaPlan;
 
 inline constexpr int kMaxSessionThreads = 64;
 
@@ -114,6 +115,18 @@ class Session {
 
  private:
   Session() = default;
+  // The steps of create(), in order.
+  Status create_pools(const SessionOptions& options);
+  // The arena as planned; *tensor_data holds every tensor's address in it (nullptr when not
+  // stored), *io_data the fp32 input's and outputs' (an fp16 session's are HalfBoundary's).
+  Status allocate_arena(const ArenaPlan& plan, pthreadpool_t pool, std::vector<float*>* tensor_data,
+                        std::vector<float*>* io_data);
+  Status prepare_ops(const ArenaPlan& plan, const std::vector<float*>& tensor_data, pthreadpool_t pool);
+  // The schedule's steps over the prepared ops, and each step's share of the frame's cost.
+  void take_steps(const ArenaPlan& plan);
+  Status allocate_scratch(pthreadpool_t pool);
+  void bind_input_and_outputs(const std::vector<float*>& io_data);
+
   Status run_op(uint32_t op, pthreadpool_t pool);
   Status run_chains(const OpStep& step, pthreadpool_t pool);
   static void run_chain(void* session, size_t chain);
