@@ -1,8 +1,8 @@
 # Installing egopose as a library: egopose.h, libegopose (shared, with SOVERSION, and static),
-# the CLI, egoposeConfig.cmake + egoposeConfigVersion.cmake (target egopose::egopose, the shared
-# library; egopose::egopose_static) and egopose.pc. Through add_subdirectory the same
-# egopose::egopose target exists. Consumers get the include directory and nothing else: no
-# warning flags, no Eigen, no private dependency.
+# egoposeConfig.cmake + egoposeConfigVersion.cmake (target egopose::egopose, the shared library;
+# egopose::egopose_static) and egopose.pc; apps/egopose installs the CLI beside them. Through
+# add_subdirectory the same egopose::egopose target exists. Consumers get the include directory
+# and nothing else: no warning flags, no Eigen, no private dependency.
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
@@ -17,7 +17,7 @@ add_library(egopose::egopose ALIAS egopose_shared)
 
 # libegopose.a: the C API and every static library below it merged into one archive, so a
 # consumer links one file plus the system libraries XNNPACK needs (EGP_STATIC_SYSTEM_LIBS).
-set(EGP_STATIC_PARTS egp_capi egp_engine egp_tracking egp_pre egp_post egp_runtime egp_kernels egp_status)
+set(EGP_STATIC_PARTS egp_capi egp_engine egp_tracking egp_pre egp_post egp_runtime egp_kernels egp_base)
 set(EGP_STATIC_SYSTEM_LIBS XNNPACK pthreadpool cpuinfo)
 set(EGP_STATIC_ARCHIVE ${PROJECT_BINARY_DIR}/lib/${CMAKE_STATIC_LIBRARY_PREFIX}egopose${CMAKE_STATIC_LIBRARY_SUFFIX})
 if(NOT MSVC)
@@ -46,7 +46,6 @@ install(TARGETS egopose_shared EXPORT egoposeTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(FILES ${PROJECT_SOURCE_DIR}/platform/egopose.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(TARGETS egopose RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(EXPORT egoposeTargets NAMESPACE egopose:: DESTINATION ${EGP_CMAKE_INSTALL_DIR})
 
 configure_package_config_file(${EGP_PACKAGE_DIR}/egoposeConfig.cmake.in ${PROJECT_BINARY_DIR}/egoposeConfig.cmake
