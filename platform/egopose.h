@@ -98,7 +98,7 @@ typedef struct egopose_options {
   uint32_t struct_size;
   int32_t threads;           /* inference threads: 0 = one per available core (default), or 1..64,
                                 capped at the available cores; fixed at create */
-  float score_threshold;     /* default 0.7 (kDefaultScoreThreshold, docs/syndrill.md) */
+  float score_threshold;     /* default 0.79 (kDefaultScoreThreshold, docs/syndrill.md) */
   float nms_iou;             /* default 0.5 */
   int32_t max_detections;    /* after NMS, default 10 */
   int32_t decode_mode;       /* EGOPOSE_DECODE_*, default CONSISTENT */

@@ -282,7 +282,7 @@ ls '${EGP_CONVERTED_DIR}' | grep -c egp")
     # Rendered frames of the shipped model's data, by the host's Python renderer.
     set(fp16_inputs ${CMAKE_BINARY_DIR}/fp16_rendered_inputs)
     add_test(NAME render_fp16_inputs
-             COMMAND ${EGP_PYTHON} tools/syndrill/model_inputs.py --out ${fp16_inputs} --size 128
+             COMMAND ${EGP_PYTHON} tools/syndrill/model_inputs.py --out ${fp16_inputs} --size 256
                      --categories centred,cut,none,far
              WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
     set_tests_properties(render_fp16_inputs PROPERTIES FIXTURES_SETUP fp16_rendered_inputs)

@@ -33,7 +33,7 @@ constexpr int kHandValues = 3 * kHandJoints;
 
 // The default detection threshold of the engine, the C API, the C# binding and the CLI: chosen
 // on the shipped model's precision-recall curve (docs/syndrill.md, "Choosing the threshold").
-constexpr float kDefaultScoreThreshold = 0.7f;
+constexpr float kDefaultScoreThreshold = 0.79f;
 
 struct PostOptions {
   float score_threshold = kDefaultScoreThreshold;

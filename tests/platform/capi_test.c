@@ -56,7 +56,7 @@ static void test_without_engine(const char* dir) {
   egopose_options_init(&options);
   CHECK(options.struct_size == sizeof options);
   CHECK(options.threads == 0); /* one thread per available core */
-  CHECK(options.score_threshold == 0.7f); /* kDefaultScoreThreshold, chosen on the shipped model */
+  CHECK(options.score_threshold == 0.79f); /* kDefaultScoreThreshold, chosen on the shipped model */
   CHECK(options.nms_iou == 0.5f);
   CHECK(options.decode_mode == EGOPOSE_DECODE_CONSISTENT);
   egopose_options_init(NULL); /* ignored */

@@ -7,12 +7,14 @@
 // lose 2e-2..5e-2 to fp16 weights alone (tools/fp16_rounding_floor.py).
 // The frames are one per category (model_inputs.py --categories centred,cut,none,far): a drill in
 // view, one cut by the border, a frame without a drill, a far drill.
-// The heads (what the pose is decoded from) must stay within 5e-3 (scores: of 1, see below):
-// measured 1.1e-3..3.7e-3 on these 4 frames with the model trained on them (their last
-// convolutions accumulate in fp32: runtime/ops/output_convolution_f32.h). The BiFPN features
-// feat1..feat5 carry the half rounding of every op before them: up to 9.5e-3 here (feat5, a single
-// 64-channel pixel at 128); they keep the 2.5e-2 bound every output had before (the rendered frames
-// and the emulated arithmetic are deterministic).
+// The heads (what the pose is decoded from) must stay within 1.5e-2 (scores: of 1, see below):
+// measured on these 4 frames with the 256 model trained on them (their last convolutions
+// accumulate in fp32: runtime/ops/output_convolution_f32.h): regression (the box) up to 9.9e-3,
+// translation_raw 6.1e-3, classification 4.6e-3, rotation 3.9e-3, hand 2.6e-3 (the 128 model
+// before it: 1.1e-3..3.7e-3, under a 5e-3 bound). A broken fp16 path gives O(1) errors. The BiFPN
+// features feat1..feat5 carry the half rounding of every op before them: up to 8.8e-3 here
+// (feat3); they keep the 2.5e-2 bound every output had before (the rendered frames and the
+// emulated arithmetic are deterministic).
 #include <doctest/doctest.h>
 
 #include <algorithm>
@@ -30,7 +32,7 @@
 namespace egp {
 namespace {
 
-constexpr double kHeadTolerance = 5e-3;
+constexpr double kHeadTolerance = 1.5e-2;
 constexpr double kFeatureTolerance = 2.5e-2;
 
 std::unique_ptr<Session> make_session(const Model& model, Precision precision) {
