@@ -27,7 +27,7 @@ def kernel_times(build, renames, min_time):
         subprocess.run([str(build / "bench/kernels/egp_kernel_bench"), f"--benchmark_out={out.name}",
                         "--benchmark_out_format=json", "--benchmark_filter=-/ref$", f"--benchmark_min_time={min_time}"],
                        check=True, capture_output=True, text=True)
-        report = json.load(open(out.name))
+        report = json.loads(Path(out.name).read_text())
     times = {}
     for b in report["benchmarks"]:
         name = b["name"]

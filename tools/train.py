@@ -162,7 +162,7 @@ def main(argv=None):
     points = torch.tensor(drill_mesh.metric_points(), dtype=torch.float32)
     data = SyntheticDrillFrames(args.seed, args.size)
     if args.adapt_bn_frames and not resuming:
-        # Frames from the far end of the split, which the run itself does not reach.
+        # Frames of another data seed: none of them is a frame the run trains on.
         adapt_batch_norm(model, SyntheticDrillFrames(args.seed + 10 ** 6, args.size), args.adapt_bn_frames)
         print(f"BatchNorm statistics re-estimated on {args.adapt_bn_frames} frames at {args.size}", flush=True)
     model.classifier.emit_logits = True

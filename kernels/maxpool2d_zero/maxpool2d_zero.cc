@@ -20,11 +20,6 @@ namespace {
 using namespace simd;
 
 template <bool kPartial>
-inline Vec load_cell(const Elem* p, Tail t) {
-  return kPartial ? load(p, t) : load(p);
-}
-
-template <bool kPartial>
 inline void pool_slice(const Elem* win, int rows, int cols, size_t row_stride, size_t c_count, Vec init, Elem* dst,
                        Tail t) {
   Vec m = init;
@@ -33,22 +28,18 @@ inline void pool_slice(const Elem* win, int rows, int cols, size_t row_stride, s
     const Elem* cell = win + static_cast<size_t>(r) * row_stride;
     int k = 0;
     for (; k + 2 <= cols; k += 2, cell += 2 * c_count) {
-      const Vec a = load_cell<kPartial>(cell, t);
-      const Vec b = load_cell<kPartial>(cell + c_count, t);
+      const Vec a = load_pack<One, kPartial>(cell, t).a;
+      const Vec b = load_pack<One, kPartial>(cell + c_count, t).a;
       m = max(max(m, a), b);
       if constexpr (!kMaxPropagatesNan) nan = either(nan, nan_of(a, b));
     }
     if (k < cols) {
-      const Vec a = load_cell<kPartial>(cell, t);
+      const Vec a = load_pack<One, kPartial>(cell, t).a;
       m = max(m, a);
       if constexpr (!kMaxPropagatesNan) nan = either(nan, nan_of(a, a));
     }
   }
-  if (kPartial) {
-    store(dst, with_nan(m, nan), t);
-  } else {
-    store(dst, with_nan(m, nan));
-  }
+  store_pack<kPartial>(dst, One<Vec>{with_nan(m, nan)}, t);
 }
 
 }  // namespace

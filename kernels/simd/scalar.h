@@ -1,6 +1,6 @@
 // The SIMD vocabulary in portable C++: a "vector" is one float, so every op keeps the structure of
-// its SIMD builds (GCC still vectorises the plain loops, and the One/Four packs of 4 adjacent
-// channels, for the baseline ISA). The exp approximation is the SIMD one, so every build rounds
+// its SIMD builds; vectorising the plain loops and the Sixteen pack (simd.h) for the baseline ISA
+// is left to the compiler. The exp approximation is the SIMD one, so every build rounds
 // the same way. Included only through simd.h; anonymous namespace as in avx2.h.
 #pragma once
 

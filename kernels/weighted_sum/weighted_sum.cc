@@ -89,12 +89,11 @@ void fuse_slice(const Params& p, const internal::FusePlan& plan, const internal:
   if (s0.transform == FuseTransform::kMaxPool3x3s2) carry0 = column_max<Pack, kPartial>(s0, 0, c_count, t);
   if (count > 1 && s1.transform == FuseTransform::kMaxPool3x3s2) carry1 = column_max<Pack, kPartial>(s1, 0, c_count, t);
   if (count > 2 && s2.transform == FuseTransform::kMaxPool3x3s2) carry2 = column_max<Pack, kPartial>(s2, 0, c_count, t);
-  const auto times = [](Vec w) { return [w](Vec v, Vec) { return mul(w, v); }; };
   const auto plus_times = [](Vec w) { return [w](Vec v, Vec acc) { return fma(w, v, acc); }; };
   Elem* d = dst + c0;
   for (int x = 0; x < p.out_w; ++x, d += c_count) {
-    const Pack<Vec> v0 = input_value<Pack, kPartial>(s0, x, c_count, t, carry0);
-    Pack<Vec> acc = zip(v0, v0, times(w0));
+    Pack<Vec> acc = zip(broadcast<Pack>(w0), input_value<Pack, kPartial>(s0, x, c_count, t, carry0),
+                        [](Vec w, Vec v) { return mul(w, v); });
     if (count > 1) acc = zip(input_value<Pack, kPartial>(s1, x, c_count, t, carry1), acc, plus_times(w1));
     if (count > 2) acc = zip(input_value<Pack, kPartial>(s2, x, c_count, t, carry2), acc, plus_times(w2));
     store_pack<kPartial>(d, acc, t);
