@@ -15,6 +15,7 @@ if [ -f models/egopose_syndrill.egp ]; then
   cp -p models/egopose_syndrill.egp "$models/egopose_syndrill.egp"
 fi
 sequence=build/demo_sequence
-if [ ! -f "$sequence/truth.txt" ]; then
+# 81 fields a line (file, R, t, hand, box, visible fraction): an older sequence is made again.
+if [ ! -f "$sequence/truth.txt" ] || [ "$(head -n 1 "$sequence/truth.txt" | wc -w)" != 81 ]; then
   /usr/bin/python3 tools/syndrill/make_dataset.py --split sequence --count 90 --seed 3 --raw --out "$sequence" >/dev/null
 fi

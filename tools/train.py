@@ -69,6 +69,8 @@ def parse_args(argv):
                    help="use --threads while the 1-minute load average is below this (the rest of the load niced, "
                         "a higher value lets training keep both cores)")
     p.add_argument("--rotation-weight", type=float, default=1.0, help="weight of the rotation loss")
+    p.add_argument("--hand-weight", type=float, default=1.0, help="weight of the hand-joint loss")
+    p.add_argument("--translation-weight", type=float, default=1.0, help="weight of the translation loss")
     p.add_argument("--init-checkpoint", type=Path,
                    help="start from these weights (e.g. tools/model/from_egp.py's rebuild of the shipped "
                         ".egp) instead of the seeded initialisation; ignored with --resume when DIR/last.pth exists")
@@ -158,7 +160,8 @@ def main(argv=None):
         print(f"resumed at step {state['step']} ({state['elapsed_s'] / 60:.1f} min trained)", flush=True)
     # Each (re)start with its arguments, so the provenance says what changed when.
     state["runs"].append({"from_step": state["step"], "args": state["args"]})
-    losses.WEIGHTS["rotation"] = args.rotation_weight
+    losses.WEIGHTS.update(rotation=args.rotation_weight, hand=args.hand_weight,
+                          translation=args.translation_weight)
     points = torch.tensor(drill_mesh.metric_points(), dtype=torch.float32)
     data = SyntheticDrillFrames(args.seed, args.size)
     if args.adapt_bn_frames and not resuming:

@@ -25,6 +25,8 @@ struct TruthFrame {
   Eigen::Matrix3d R;
   Eigen::Vector3d t;
   double hand[kHandValues];
+  double box[4];           // the drill's box clipped to the frame, x1 y1 x2 y2 pixels
+  double visible_fraction;  // of its full box inside the frame
 };
 
 Status read_truth(const std::string& dir, std::vector<TruthFrame>* out) {
@@ -42,9 +44,13 @@ Status read_truth(const std::string& dir, std::vector<TruthFrame>* out) {
     for (int i = 0; i < 9; ++i) s >> f.R(i / 3, i % 3);
     for (int i = 0; i < 3; ++i) s >> f.t(i);
     for (double& v : f.hand) s >> v;
+    for (double& v : f.box) s >> v;
+    s >> f.visible_fraction;
     std::string extra;
     if (s.fail() || (s >> extra))
-      return invalid_argument(path + " line " + std::to_string(number) + ": expected a file name and 75 numbers");
+      return invalid_argument(path + " line " + std::to_string(number) +
+                              ": expected a file name and 80 numbers (R 9, t 3, hand 63, box 4, visible fraction 1; "
+                              "a truth.txt without the box is older: remake it with tools/syndrill/make_dataset.py)");
     out->push_back(f);
   }
   if (out->empty()) return invalid_argument(path + " has no frames");
@@ -75,6 +81,18 @@ Errors pose_errors(const PoseResult& r, const TruthFrame& truth) {
   return {std::acos(c) * 180.0 / kPi, 1000.0 * (r.translation - truth.t).norm(), 1000.0 * hand / kHandJoints};
 }
 
+// Intersection over union of two x1 y1 x2 y2 boxes.
+double box_iou(const float a[4], const double b[4]) {
+  const double w = std::max(0.0, std::min<double>(a[2], b[2]) - std::max<double>(a[0], b[0]));
+  const double h = std::max(0.0, std::min<double>(a[3], b[3]) - std::max<double>(a[1], b[1]));
+  const double inter = w * h, uni = (a[2] - a[0]) * (a[3] - a[1]) + (b[2] - b[0]) * (b[3] - b[1]) - inter;
+  return uni > 0 ? inter / uni : 0.0;
+}
+
+// tools/syndrill/metrics.py's rule: a detection is on the drill when its box has IoU >= 0.5 with
+// the drill's box; any other detection is a false one.
+constexpr double kDetectionIou = 0.5;
+
 // True when the drill's origin projects inside the frame (the HoloLens 2 PV intrinsics).
 bool in_view(const TruthFrame& truth) {
   const CameraIntrinsics c = hololens2_pv_camera();
@@ -90,7 +108,8 @@ Status run_pass(const std::string& model_path, const std::string& dir, const std
   std::printf("-- tracking crop %s --\n", tracking ? "on" : "off (centre crop)");
   std::vector<uint8_t> pixels;
   std::vector<double> rot, trans, hand, total_ms;
-  int visible = 0, detected = 0, false_detections = 0;
+  int visible = 0, detected = 0, found_away = 0, false_detections = 0;
+  double away_min = 1, away_max = 0;
   for (size_t f = 0; f < truth.size(); ++f) {
     EGP_RETURN_IF_ERROR(read_frame(dir + "/" + truth[f].file, &pixels));
     Frame frame;
@@ -103,35 +122,49 @@ Status run_pass(const std::string& model_path, const std::string& dir, const std
                                std::to_string(1000 + f).substr(1) + ".png";
       EGP_RETURN_IF_ERROR(write_overlay(path, frame, r, engine->camera_for(kWidth, kHeight)));
     }
-    const bool view = in_view(truth[f]);
+    const TruthFrame& t = truth[f];
+    const bool view = in_view(t);
     visible += view;
+    if (!view) away_min = std::min(away_min, t.visible_fraction), away_max = std::max(away_max, t.visible_fraction);
     total_ms.push_back(r.timing.pre_ms + r.timing.inference_ms + r.timing.post_ms);
-    false_detections += r.detected && !view;
+    const int shown = static_cast<int>(std::lround(100 * t.visible_fraction));
     if (!r.detected) {
-      std::printf("frame %3zu  %-8s  no detection                                       crop %d@(%3d,%3d)\n", f,
-                  view ? "in view" : "away", r.crop.size, r.crop.x, r.crop.y);
+      std::printf("frame %3zu  %-8s %3d %%  no detection                                       crop %d@(%3d,%3d)\n", f,
+                  view ? "in view" : "away", shown, r.crop.size, r.crop.x, r.crop.y);
       continue;
     }
-    const Errors e = pose_errors(r, truth[f]);
-    std::printf("frame %3zu  %-8s  score %.3f  t [%6.3f %6.3f %6.3f] m  error: rot %5.1f deg  t %6.1f mm  hand %6.1f mm  "
-                "crop %d@(%3d,%3d)\n",
-                f, view ? "in view" : "away", r.score, r.translation[0], r.translation[1], r.translation[2],
-                e.rotation_deg, e.translation_mm, e.hand_mm, r.crop.size, r.crop.x, r.crop.y);
-    if (view) {
-      ++detected;
-      rot.push_back(e.rotation_deg);
-      trans.push_back(e.translation_mm);
-      hand.push_back(e.hand_mm);
+    const double iou = box_iou(r.box_frame, t.box);
+    const bool on_drill = iou >= kDetectionIou;
+    false_detections += !on_drill;
+    const Errors e = pose_errors(r, t);
+    std::printf("frame %3zu  %-8s %3d %%  score %.3f  t [%6.3f %6.3f %6.3f] m  error: rot %5.1f deg  t %6.1f mm  "
+                "hand %6.1f mm  IoU %.2f%s  crop %d@(%3d,%3d)\n",
+                f, view ? "in view" : "away", shown, r.score, r.translation[0], r.translation[1], r.translation[2],
+                e.rotation_deg, e.translation_mm, e.hand_mm, iou, on_drill ? "" : " (false)", r.crop.size, r.crop.x,
+                r.crop.y);
+    if (!on_drill) continue;
+    if (!view) {
+      ++found_away;
+      continue;
     }
+    ++detected;
+    rot.push_back(e.rotation_deg);
+    trans.push_back(e.translation_mm);
+    hand.push_back(e.hand_mm);
   }
-  // A detection while the drill is away is a phantom a guidance display would draw: counted
-  // beside the misses, since a model that always fires would otherwise look perfect here.
+  // A box beside the drill is a phantom a guidance display would draw: counted beside the misses,
+  // since a model that always fires would otherwise look perfect here. An "away" frame still shows
+  // part of the drill (the sequence never leaves it wholly out), so a detection on that part is
+  // counted as found, not as false.
   const int away = static_cast<int>(truth.size()) - visible;
   std::printf("summary (tracking %s): %zu frames, drill in view in %d, detected in %d of those (%d missed); "
-              "false detections on %d of the %d away frames; median error over the detections in view: "
-              "rotation %.1f deg, translation %.1f mm, hand %.1f mm; median %.1f ms per frame\n",
-              tracking ? "on" : "off", truth.size(), visible, detected, visible - detected, false_detections, away,
-              median(rot, NAN), median(trans, NAN), median(hand, NAN), median(total_ms, NAN));
+              "away (origin outside the frame, %.0f-%.0f %% of its box inside) in %d, the drill found on %d of those; "
+              "false detections (box IoU < %.1f with the drill's) on %d of the %zu frames; median error over the "
+              "detections in view: rotation %.1f deg, translation %.1f mm, hand %.1f mm; median %.1f ms per frame\n",
+              tracking ? "on" : "off", truth.size(), visible, detected, visible - detected,
+              away ? 100 * away_min : 0.0, away ? 100 * away_max : 0.0, away, found_away, kDetectionIou,
+              false_detections, truth.size(), median(rot, NAN), median(trans, NAN), median(hand, NAN),
+              median(total_ms, NAN));
   return Status();
 }
 

@@ -327,7 +327,7 @@ class MakeDatasetTest(unittest.TestCase):
             truth = (Path(out) / "truth.txt").read_text().splitlines()
             self.assertEqual(len(truth), sum(f["present"] for f in labels["frames"]))
             for line in truth:
-                self.assertEqual(len(line.split()), 1 + 9 + 3 + 63)
+                self.assertEqual(len(line.split()), 1 + 9 + 3 + 63 + 4 + 1)
 
 
 def rodrigues_vector(R):

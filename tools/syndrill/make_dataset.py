@@ -7,9 +7,11 @@
 Frames are D/NNNN.png (RGB; train/test 256x256 at fx = fy = 480, c = 128; the sequence 896x504 at
 the HoloLens 2 PV camera) and D/labels.json: per frame `file`, `R` (3x3 row-major, model to
 camera), `t` (metres), `box` (x1, y1, x2, y2 pixels), `hand` (21x3 metres, camera frame) and
-`camera` (fx, fy, cx, cy); train/test frames also carry `present` (false: no drill, and then no
-pose fields), `kind`, `full_box` (unclipped) and `visible_fraction`. --raw also writes D/NNNN.rgb (the raw RGB bytes `egopose estimate
---format rgb` reads) and D/truth.txt (one line per frame: file, R (9), t (3), hand (63)).
+`camera` (fx, fy, cx, cy), `full_box` (unclipped) and `visible_fraction` (of the full box inside
+the image); train/test frames also carry `present` (false: no drill, and then no pose fields) and
+`kind`. --raw also writes D/NNNN.rgb (the raw RGB bytes `egopose estimate --format rgb` reads) and
+D/truth.txt (one line per frame with a drill: file, R (9), t (3), hand (63), box (4), visible
+fraction (1)).
 """
 import argparse
 import json
@@ -38,7 +40,8 @@ def parse_args(argv):
 
 
 def truth_line(name, label):
-    values = label["R"] + label["t"] + [v for joint in label["hand"] for v in joint]
+    values = (label["R"] + label["t"] + [v for joint in label["hand"] for v in joint] + label["box"] +
+              [label["visible_fraction"]])
     return name + " " + " ".join(f"{v:.9g}" for v in values)
 
 

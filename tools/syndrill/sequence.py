@@ -37,4 +37,7 @@ def make_sequence_frame(seed, index, count):
     rng = scene.frame_rng(seed, "sequence", 1)
     image, label = scene.render_frame(rng, R, t, HOLOLENS2_PV, hand_joints_model=grip,
                                       noise_rng=scene.frame_rng(seed, "sequence", 2 + index))
+    # The drill leaves the view only partly (its origin outside, a part still in the image): the
+    # demo scores those frames by this fraction, as the evaluation does.
+    label["visible_fraction"] = scene.visible_fraction(label["box"], label["full_box"])
     return image, label
