@@ -11,7 +11,9 @@ using namespace simd;
 template <bool kSwish>
 void add_loop(const Elem* a, const Elem* b, Elem* y, size_t begin, size_t end) {
   size_t i = begin;
-  for (; i + 2 * kWidth <= end; i += 2 * kWidth) {
+  // The one-float build runs swish one value at a time (bench/kernels: 5 % faster than in pairs;
+  // the plain sum is 20 % faster in pairs).
+  for (; (kWidth > 1 || !kSwish) && i + 2 * kWidth <= end; i += 2 * kWidth) {
     const Vec s0 = add(load(a + i), load(b + i));
     const Vec s1 = add(load(a + i + kWidth), load(b + i + kWidth));
     store(y + i, activate(s0, kSwish));

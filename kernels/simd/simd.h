@@ -46,6 +46,15 @@
 #error "kernels/simd/simd.h: compile through kernels/CMakeLists.txt, which defines EGP_SIMD_ISA_<NAME>"
 #endif
 
+// Inlining decided by measurement where GCC's own choice was slower (each use says what it saved).
+#if defined(_MSC_VER) && !defined(__clang__)
+#define EGP_SIMD_ALWAYS_INLINE __forceinline
+#define EGP_SIMD_NOINLINE __declspec(noinline)
+#else
+#define EGP_SIMD_ALWAYS_INLINE inline __attribute__((always_inline))
+#define EGP_SIMD_NOINLINE __attribute__((noinline))
+#endif
+
 namespace egp::kernels::simd {
 namespace {
 

@@ -32,26 +32,26 @@ inline ColumnMax<Pack> column_max(const InputSlice& in, int j, size_t c_count, T
   const Pack<Vec> b = load_pack<Pack, kPartial>(in.rows[1] + off, t);
   const Pack<Vec> c = load_pack<Pack, kPartial>(in.rows[2] + off, t);
   const auto vmax = [](Vec x, Vec y) { return max(x, y); };
-  Pack<NanMask> nans{};
+  ColumnMax<Pack> r{zip(zip(a, b, vmax), c, vmax), {}};
   if constexpr (!kMaxPropagatesNan) {
     const auto nan = [](Vec x, Vec y) { return nan_of(x, y); };
-    nans = zip(zip(a, b, nan), zip(c, c, nan), [](NanMask x, NanMask y) { return either(x, y); });
+    r.nan = zip(zip(a, b, nan), zip(c, c, nan), [](NanMask x, NanMask y) { return either(x, y); });
   }
-  return {zip(zip(a, b, vmax), c, vmax), nans};
+  return r;
 }
 
-// T(in)[y, x] for the slice. `carry` is the pool's column max of column 2x - pad_left (updated to
-// the next pixel's first column); unused for the other transforms.
+// Inlined where a pack is a few registers; a call in the one-float build, whose sixteen-float pack
+// spilled when it was inlined (bench/kernels, 3-input sum with a pool: +20 %).
+#if defined(EGP_SIMD_ISA_SCALAR)
+#define EGP_POOL_STEP_INLINE EGP_SIMD_NOINLINE
+#else
+#define EGP_POOL_STEP_INLINE EGP_SIMD_ALWAYS_INLINE
+#endif
+
+// The 3x3 s2 pool's value at output pixel x. `carry` is the column max of column 2x - pad_left
+// (updated to the next pixel's first column).
 template <template <class> class Pack, bool kPartial>
-inline Pack<Vec> input_value(const InputSlice& in, int x, size_t c_count, Tail t, ColumnMax<Pack>& carry) {
-  switch (in.transform) {
-    case FuseTransform::kIdentity:
-      return load_pack<Pack, kPartial>(in.base + static_cast<size_t>(x) * c_count, t);
-    case FuseTransform::kUpsample2x:
-      return load_pack<Pack, kPartial>(in.base + static_cast<size_t>(x / 2) * c_count, t);
-    case FuseTransform::kMaxPool3x3s2:
-      break;
-  }
+EGP_POOL_STEP_INLINE Pack<Vec> pooled_value(const InputSlice& in, int x, size_t c_count, Tail t, ColumnMax<Pack>& carry) {
   const int j1 = 2 * x - in.pad_left + 1;
   const int j2 = j1 + 1;
   const bool col_padded = (x == 0 && in.pad_left > 0) || j2 >= in.w;
@@ -69,6 +69,23 @@ inline Pack<Vec> input_value(const InputSlice& in, int x, size_t c_count, Tail t
   }
   carry = m2;
   return v;
+}
+
+// T(in)[y, x] for the slice; `carry` as in pooled_value, unused for the other transforms. Forced
+// inline: the one-float build otherwise called it per pixel (bench/kernels: +5 % on the 2-input
+// sum with an upsample).
+template <template <class> class Pack, bool kPartial>
+EGP_SIMD_ALWAYS_INLINE Pack<Vec> input_value(const InputSlice& in, int x, size_t c_count, Tail t,
+                                             ColumnMax<Pack>& carry) {
+  switch (in.transform) {
+    case FuseTransform::kIdentity:
+      return load_pack<Pack, kPartial>(in.base + static_cast<size_t>(x) * c_count, t);
+    case FuseTransform::kUpsample2x:
+      return load_pack<Pack, kPartial>(in.base + static_cast<size_t>(x / 2) * c_count, t);
+    case FuseTransform::kMaxPool3x3s2:
+      break;
+  }
+  return pooled_value<Pack, kPartial>(in, x, c_count, t, carry);
 }
 
 // Output row `dst`, channels [c0, c0 + the pack's width) (the partial vector for kPartial),
