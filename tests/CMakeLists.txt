@@ -113,8 +113,12 @@ function(egp_add_cli_test)
   endif()
 endfunction()
 
+# Written by tests/platform's fixture (platform_inputs), read by tests/platform and tests/apps.
+set(EGP_PLATFORM_INPUTS ${CMAKE_CURRENT_BINARY_DIR}/platform/inputs)
+add_subdirectory(base)
 add_subdirectory(runtime)
 add_subdirectory(platform)
+add_subdirectory(apps)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/kernels/CMakeLists.txt)
   add_subdirectory(kernels)
 endif()

@@ -1,5 +1,5 @@
-egp_add_test_binary(egp_runtime_tests memory_planner_test.cc model_load_test.cc loader_proofs_test.cc session_test.cc load_gate_test.cc thread_count_test.cc thread_choice_test.cc read_file_test.cc
-                    half_weights_test.cc depthwise_multiplier_test.cc
+egp_add_test_binary(egp_runtime_tests memory_planner_test.cc model_load_test.cc loader_proofs_test.cc session_test.cc load_gate_test.cc thread_count_test.cc thread_choice_test.cc
+                    mapped_file_test.cc half_weights_test.cc depthwise_multiplier_test.cc
                     copy_op_test.cc global_average_pool_test.cc writer_aware_planner_test.cc op_schedule_test.cc)
 target_link_libraries(egp_runtime_tests PRIVATE egp_runtime)
 

@@ -1,6 +1,6 @@
-// read_regular_file: what every input path goes through (and the model mapping, which opens its
-// own). Directories, FIFOs and devices are refused by name without blocking or reading; a file is
-// never read past its allowed size.
+// read_regular_file: what every input path goes through. Directories, FIFOs and devices are
+// refused by name without blocking or reading; a file is never read past its allowed size. (The
+// model mapping opens its own: tests/runtime/mapped_file_test.cc.)
 #include <doctest/doctest.h>
 
 #if defined(_WIN32)
@@ -15,7 +15,6 @@
 #include <fstream>
 
 #include "base/read_file.h"
-#include "runtime/mapped_file.h"
 
 namespace egp {
 namespace {
@@ -36,7 +35,7 @@ fs::path scratch() {
   return dir;
 }
 
-TEST_CASE("read_regular_file and the model mapping: a directory and a missing file are refused by name") {
+TEST_CASE("read_regular_file: a directory and a missing file are refused by name") {
   const fs::path dir = scratch();
   std::vector<uint8_t> bytes;
   Status s = read_regular_file(dir.string(), 100, "test file", &bytes);
@@ -45,14 +44,6 @@ TEST_CASE("read_regular_file and the model mapping: a directory and a missing fi
   s = read_regular_file((dir / "missing").string(), 100, "test file", &bytes);
   CHECK(s.code() == StatusCode::kIoError);
   CHECK(s.message().find("cannot open test file '" + (dir / "missing").string() + "': ") == 0);
-  std::unique_ptr<MappedFile> mapped;
-  s = MappedFile::open(dir.string(), &mapped);
-  CHECK(s.code() == StatusCode::kIoError);
-  CHECK(s.message() == "model file '" + dir.string() + "' is a directory (a regular file is needed)");
-  s = MappedFile::open((dir / "missing").string(), &mapped);
-  CHECK(s.code() == StatusCode::kIoError);
-  CHECK(s.message().find("cannot open model file '" + (dir / "missing").string() + "': ") == 0);
-  CHECK(!mapped);
   fs::remove_all(dir);
 }
 
