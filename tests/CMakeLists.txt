@@ -336,6 +336,12 @@ if(EGP_PYTHON_TESTS AND NOT CMAKE_CROSSCOMPILING)
                    --egp ${PROJECT_SOURCE_DIR}/models/egopose_syndrill.egp
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   # The script's exit code decides (non-zero on any failure or a missing model).
+  # The demo on its own rendered sequence: the summary's counts agree with its frame lines, and
+  # the tracking-on pass meets loose bounds (tests/syndrill/check_demo.py).
+  add_test(NAME syndrill_demo_sequence
+           COMMAND ${EGP_PYTHON} tests/syndrill/check_demo.py --egopose $<TARGET_FILE:egopose>
+                   --egp ${PROJECT_SOURCE_DIR}/models/egopose_syndrill.egp
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   # The trainable network rebuilt from a converted .egp (tools/model/from_egp.py, how training
   # continues from the shipped model) against the PyTorch outputs of the seeded export.
   add_test(NAME from_egp_round_trip

@@ -7,7 +7,7 @@ freshly rendered frames.
 Renders --frames test-split frames with a seed no other run uses (a mix of drills in view, drills
 cut by the border and frames without a drill), runs `egopose estimate --json` on each
 (tools/evaluate_syndrill.py, at the engine's default threshold) and fails unless each category
-meets the bounds below: loose versions of what docs/syndrill.md reports on 1,000 frames, so that
+meets the bounds below: loose versions of what docs/syndrill.md reports on 600 frames, so that
 a broken export, converter, pre-processing, decoder or threshold shows up as a failure.
 """
 import argparse
