@@ -60,6 +60,8 @@ def main(argv=None):
     p.add_argument("--tuning", type=Path, help="evaluation JSON of the split the threshold was chosen on")
     p.add_argument("--tuning-seed", type=int)
     p.add_argument("--max-false-rate", type=float, help="the false-detection rate the threshold was chosen for")
+    p.add_argument("--rule", help="how the threshold was chosen, when not as the lowest with at most "
+                                  "--max-false-rate false detections")
     p.add_argument("--eval-torch", type=Path, required=True)
     p.add_argument("--eval-egopose", type=Path, required=True, help="egopose on the shipped .egp")
     p.add_argument("--precision", choices=("fp32", "fp16"), default="fp32", help="the shipped .egp's weights")
@@ -102,13 +104,17 @@ def main(argv=None):
     if args.tuning:
         tuning = json.loads(args.tuning.read_text())
         record["threshold_choice"] = {
-            "split": "test", "seed": args.tuning_seed, "rule": f"the lowest threshold with at most "
-            f"{args.max_false_rate:.1%} false detections on no-drill frames", "chosen": tuning["threshold"],
+            "split": "test", "seed": args.tuning_seed,
+            "rule": args.rule or f"the lowest threshold with at most {args.max_false_rate:.1%} false detections on "
+                                 "no-drill frames",
+            "chosen": tuning["threshold"],
             "average_precision": tuning["precision_recall"]["average_precision"],
             "curve": tuning["precision_recall"]["curve"][::max(1, len(tuning["precision_recall"]["curve"]) // 40)]}
     if args.previous:
         previous = json.loads(args.previous.read_text())
-        record["continued_from"] = {k: previous[k] for k in ("input_size", "precision", "training", "data", "test")
+        # Its own record of what it continued from too, so the chain back to the seeded start stays.
+        record["continued_from"] = {k: previous[k] for k in ("input_size", "precision", "score_threshold", "training",
+                                                             "data", "test", "threshold_choice", "continued_from")
                                     if k in previous}
     if args.eval_egopose_fp32:
         fp32_eval = json.loads(args.eval_egopose_fp32.read_text())
