@@ -24,12 +24,17 @@ void CropTracker::set_options(const TrackingOptions& options) {
 }
 
 void CropTracker::reset() {
+  drop_track();
+  has_lost_crop_ = false;
+}
+
+void CropTracker::drop_track() {
   active_ = false;
   misses_ = 0;
   scan_step_ = 0;
 }
 
-int CropTracker::scan_length(int width, int height) const {
+int CropTracker::cover_length(int width, int height) const {
   if (!options_.enabled || !options_.scan) return 1;
   const int shorter = std::min(width, height), longer = std::max(width, height);
   // ceil(longer / shorter) squares cover the frame; one more makes them overlap by a margin.
@@ -37,9 +42,18 @@ int CropTracker::scan_length(int width, int height) const {
   return 1 + squares;
 }
 
+int CropTracker::scan_length(int width, int height) const {
+  const int n = cover_length(width, height);
+  return has_lost_crop_ && n > 1 ? 2 * n : n;
+}
+
 CropRect CropTracker::search_crop(int width, int height, int base_size) const {
-  const int n = scan_length(width, height);
-  const int step = scan_step_ % n;
+  int step = scan_step_ % scan_length(width, height);
+  if (has_lost_crop_ && cover_length(width, height) > 1) {
+    if (step % 2 == 1) return lost_crop_;
+    step /= 2;
+  }
+  const int n = cover_length(width, height);
   if (step == 0) return centre_crop(width, height, base_size);
   const int shorter = std::min(width, height), longer = std::max(width, height);
   const int squares = n - 1;
@@ -71,7 +85,10 @@ void CropTracker::update(bool detected, float score, const float box[4], int wid
     if (!active_) {
       scan_step_ = (scan_step_ + 1) % scan_length(width, height);
     } else if (++misses_ >= options_.lost_frames) {
-      reset();
+      // Where the drill was lost is where it most likely comes back: the scan revisits it.
+      lost_crop_ = next_crop(width, height, base_size);
+      drop_track();
+      has_lost_crop_ = true;
     }
     return;
   }
@@ -90,6 +107,7 @@ void CropTracker::update(bool detected, float score, const float box[4], int wid
     side_ = c.size;
     active_ = true;
     scan_step_ = 0;
+    has_lost_crop_ = false;
   }
   const double a = options_.smoothing;
   cx_ += a * (bx - cx_);

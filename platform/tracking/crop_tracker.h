@@ -15,7 +15,9 @@
 //    same way, within [min_size, the frame's shorter side]; otherwise it stays the base size.
 //  - A miss (nothing detected, or a lower score): the crop stays where it is; after
 //    `lost_frames` consecutive misses the track is dropped and the next crop is the centre one
-//    (then the scan), so a lost track stops following whatever scored last.
+//    (then the scan), so a lost track stops following whatever scored last. With `scan`, the
+//    crop the track was lost in comes back every other frame of the scan (centre, lost, first
+//    square, lost, ...): a drill that left the view mostly re-enters where it left.
 //  - A hit without a track starts one from the crop that found it.
 // The crop is always clamped inside the frame.
 #pragma once
@@ -55,7 +57,8 @@ class CropTracker {
 
   bool tracking() const { return active_; }
   int misses() const { return misses_; }
-  // How many crops one scan cycle has for this frame (1 without scan: the centre crop alone).
+  // How many crops one scan cycle has for this frame (1 without scan: the centre crop alone;
+  // twice the covering crops while the crop a track was lost in is revisited).
   int scan_length(int width, int height) const;
 
  private:
@@ -64,8 +67,13 @@ class CropTracker {
   double cx_ = 0, cy_ = 0, side_ = 0;
   int misses_ = 0;
   int scan_step_ = 0;  // which crop of the scan cycle comes next while there is no track
+  bool has_lost_crop_ = false;  // a track was lost since the last reset() or new track
+  CropRect lost_crop_;          // the crop it was lost in
 
+  // The centre crop and the squares that cover the frame (1 without scan).
+  int cover_length(int width, int height) const;
   CropRect search_crop(int width, int height, int base_size) const;
+  void drop_track();  // no track; the lost crop is kept
 };
 
 }  // namespace egp

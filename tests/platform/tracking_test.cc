@@ -143,6 +143,61 @@ TEST_CASE("tracking: without a track the crops scan the whole frame, and a drill
   CHECK(CropTracker().scan_length(300, 700) == 5);  // centre + ceil(700 / 300) + 1 squares
 }
 
+TEST_CASE("tracking: after a track is lost the scan revisits the crop it was lost in, every other frame") {
+  TrackingOptions o;
+  o.lost_frames = 3;
+  o.smoothing = 1.0f;
+  CropTracker t(o);
+  const int cover = t.scan_length(kW, kH);
+  REQUIRE(cover == 4);
+  const float box[4] = {760, 200, 880, 320};  // at the right edge
+  t.update(true, 0.9f, box, kW, kH, kBase);
+  const CropRect tracked = t.next_crop(kW, kH, kBase);
+  for (int miss = 0; miss < 3; ++miss) t.update(false, 0.0f, nullptr, kW, kH, kBase);
+  REQUIRE_FALSE(t.tracking());
+  CHECK(t.scan_length(kW, kH) == 2 * cover);
+  // centre, lost, square 0, lost, square 1, lost, square 2, lost, then the cycle again.
+  std::vector<CropRect> cycle;
+  for (int k = 0; k < 2 * cover + 1; ++k) {
+    cycle.push_back(t.next_crop(kW, kH, kBase));
+    t.update(false, 0.0f, nullptr, kW, kH, kBase);
+  }
+  const CropRect centre = centre_crop(kW, kH, kBase);
+  CHECK(cycle[0].x == centre.x);
+  CHECK(cycle[0].y == centre.y);
+  for (int k = 1; k < 2 * cover; k += 2) {
+    CHECK(cycle[k].x == tracked.x);
+    CHECK(cycle[k].y == tracked.y);
+    CHECK(cycle[k].size == tracked.size);
+  }
+  CHECK(cycle[2].x == 0);
+  CHECK(cycle[2].size == kH);
+  CHECK(cycle[6].x == kW - kH);
+  CHECK(cycle[2 * cover].x == centre.x);
+  // The drill back where it left is found within two frames of any point of the scan.
+  for (int start = 0; start < 2 * cover; ++start) {
+    CropTracker u(o);
+    u.update(true, 0.9f, box, kW, kH, kBase);
+    for (int miss = 0; miss < 3 + start; ++miss) u.update(false, 0.0f, nullptr, kW, kH, kBase);
+    auto rng = test::make_rng(303 + start);
+    Scene s{820, 260};
+    int first = -1;
+    for (int f = 0; f < 2 && first < 0; ++f) {
+      bool hit = false;
+      step(u, s, rng, &hit);
+      if (hit) first = f;
+    }
+    CHECK_MESSAGE(first >= 0, "not found within two frames from scan step " << start);
+  }
+  // A new track, or reset(), forgets the lost crop.
+  t.update(true, 0.9f, box, kW, kH, kBase);
+  CHECK(t.tracking());
+  for (int miss = 0; miss < 3; ++miss) t.update(false, 0.0f, nullptr, kW, kH, kBase);
+  CHECK(t.scan_length(kW, kH) == 2 * cover);
+  t.reset();
+  CHECK(t.scan_length(kW, kH) == cover);
+}
+
 TEST_CASE("tracking: smoothing moves part of the way, the margin keeps the box inside") {
   TrackingOptions o;
   o.smoothing = 0.5f;

@@ -28,8 +28,8 @@ SEED = 3
 DETECTION_IOU = 0.5
 # Tracking on: at least this many of the in-view frames detected, at most this many false
 # detections over the whole sequence, and this median translation error over the detections.
-MIN_DETECTED_IN_VIEW = 38
-MAX_FALSE_DETECTIONS = 4
+MIN_DETECTED_IN_VIEW = 45
+MAX_FALSE_DETECTIONS = 2
 MAX_MEDIAN_TRANSLATION_MM = 40.0
 
 FRAME = re.compile(r"^frame +(\d+) +(in view|away) +(\d+) %  (no detection|score .*IoU ([0-9.]+)( \(false\))?)")
