@@ -125,7 +125,10 @@ Status run_pass(const std::string& model_path, const std::string& dir, const std
     const TruthFrame& t = truth[f];
     const bool view = in_view(t);
     visible += view;
-    if (!view) away_min = std::min(away_min, t.visible_fraction), away_max = std::max(away_max, t.visible_fraction);
+    if (!view) {
+      away_min = std::min(away_min, t.visible_fraction);
+      away_max = std::max(away_max, t.visible_fraction);
+    }
     total_ms.push_back(r.timing.pre_ms + r.timing.inference_ms + r.timing.post_ms);
     const int shown = static_cast<int>(std::lround(100 * t.visible_fraction));
     if (!r.detected) {
