@@ -64,11 +64,16 @@ TEST_CASE("tracking: the crop follows a drill that leaves the centre, the centre
   }
 }
 
-TEST_CASE("tracking: falls back to the centre crop after lost_frames misses, not before") {
+// Three misses lose a track, and the crop jumps to each detection (no smoothing to wait for).
+TrackingOptions losing_after_three() {
   TrackingOptions o;
   o.lost_frames = 3;
   o.smoothing = 1.0f;
-  CropTracker t(o);
+  return o;
+}
+
+TEST_CASE("tracking: falls back to the centre crop after lost_frames misses, not before") {
+  CropTracker t(losing_after_three());
   const CropRect centre = centre_crop(kW, kH, kBase);
   const float box[4] = {650, 200, 750, 300};
   t.update(true, 0.8f, box, kW, kH, kBase);
@@ -144,9 +149,7 @@ TEST_CASE("tracking: without a track the crops scan the whole frame, and a drill
 }
 
 TEST_CASE("tracking: after a track is lost the scan revisits the crop it was lost in, every other frame") {
-  TrackingOptions o;
-  o.lost_frames = 3;
-  o.smoothing = 1.0f;
+  const TrackingOptions o = losing_after_three();
   CropTracker t(o);
   const int cover = t.scan_length(kW, kH);
   REQUIRE(cover == 4);
