@@ -12,6 +12,7 @@
 #include "apps/egopose/median.h"
 #include "apps/egopose/overlay_output.h"
 #include "base/read_file.h"
+#include "platform/post/box_iou.h"
 
 namespace egp::cli {
 namespace {
@@ -79,14 +80,6 @@ Errors pose_errors(const PoseResult& r, const TruthFrame& truth) {
     hand += std::sqrt(d2);
   }
   return {std::acos(c) * 180.0 / kPi, 1000.0 * (r.translation - truth.t).norm(), 1000.0 * hand / kHandJoints};
-}
-
-// Intersection over union of two x1 y1 x2 y2 boxes.
-double box_iou(const float a[4], const double b[4]) {
-  const double w = std::max(0.0, std::min<double>(a[2], b[2]) - std::max<double>(a[0], b[0]));
-  const double h = std::max(0.0, std::min<double>(a[3], b[3]) - std::max<double>(a[1], b[1]));
-  const double inter = w * h, uni = (a[2] - a[0]) * (a[3] - a[1]) + (b[2] - b[0]) * (b[3] - b[1]) - inter;
-  return uni > 0 ? inter / uni : 0.0;
 }
 
 // tools/syndrill/metrics.py's rule: a detection is on the drill when its box has IoU >= 0.5 with

@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "platform/post/box_iou.h"
+
 namespace egp {
 namespace {
 
@@ -31,16 +33,6 @@ void decode_box(const float* anchor, const float* reg, double limit, double* box
   box[1] = clip(cy - 0.5 * h, 0.0, limit);
   box[2] = clip(cx + 0.5 * w, 0.0, limit);
   box[3] = clip(cy + 0.5 * h, 0.0, limit);
-}
-
-double iou(const double* a, const double* b) {
-  const double iw = std::max(0.0, std::min(a[2], b[2]) - std::max(a[0], b[0]));
-  const double ih = std::max(0.0, std::min(a[3], b[3]) - std::max(a[1], b[1]));
-  const double inter = iw * ih;
-  const double area_a = (a[2] - a[0]) * (a[3] - a[1]);
-  const double area_b = (b[2] - b[0]) * (b[3] - b[1]);
-  const double uni = area_a + area_b - inter;
-  return uni > 0 ? inter / uni : 0.0;
 }
 
 }  // namespace
@@ -133,7 +125,7 @@ Status PoseDecoder::decode(const RawOutputs& raw, const DecodeParams& params, st
     double box[4];
     decode_box(&anchors_.boxes[4 * i], raw.regression + 4 * i, limit, box);
     bool suppressed = false;
-    for (size_t k = 0; k < out->size() && !suppressed; ++k) suppressed = iou(box, &kept_boxes_[4 * k]) > options_.nms_iou;
+    for (size_t k = 0; k < out->size() && !suppressed; ++k) suppressed = box_iou(box, &kept_boxes_[4 * k]) > options_.nms_iou;
     if (suppressed) continue;
 
     out->emplace_back();

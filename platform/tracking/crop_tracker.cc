@@ -48,12 +48,12 @@ int CropTracker::scan_length(int width, int height) const {
 }
 
 CropRect CropTracker::search_crop(int width, int height, int base_size) const {
+  const int n = cover_length(width, height);
   int step = scan_step_ % scan_length(width, height);
-  if (has_lost_crop_ && cover_length(width, height) > 1) {
+  if (has_lost_crop_ && n > 1) {  // odd steps revisit the lost crop, even ones walk the cover
     if (step % 2 == 1) return lost_crop_;
     step /= 2;
   }
-  const int n = cover_length(width, height);
   if (step == 0) return centre_crop(width, height, base_size);
   const int shorter = std::min(width, height), longer = std::max(width, height);
   const int squares = n - 1;
