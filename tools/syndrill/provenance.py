@@ -49,7 +49,8 @@ def stage_record(path, saved):
             "first_logged_losses": history[0] if history else None,
             "last_logged_losses": history[-1] if history else None,
             "loss_curve_every_100_steps": [h for h in history if h["step"] % 100 == 0],
-            "runs": saved.get("runs", [])}
+            "runs": saved.get("runs", []),
+            **({"weights_averaged_over_steps": saved["averaged_from"]} if "averaged_from" in saved else {})}
 
 
 def main(argv=None):
