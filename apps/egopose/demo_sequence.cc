@@ -129,10 +129,11 @@ Status run_pass(const std::string& model_path, const std::string& dir, const std
                   view ? "in view" : "away", shown, r.crop.size, r.crop.x, r.crop.y);
       continue;
     }
-    const double iou = box_iou(r.box_frame, t.box);  // shown rounded down: "0.50" is never false
+    const double iou = box_iou(r.box_frame, t.box);
     const bool on_drill = iou >= kDetectionIou;
     false_detections += !on_drill;
     const Errors e = pose_errors(r, t);
+    // The IoU is shown rounded down, so a "0.50" is never a false one.
     std::printf("frame %3zu  %-8s %3d %%  score %.3f  t [%6.3f %6.3f %6.3f] m  error: rot %5.1f deg  t %6.1f mm  "
                 "hand %6.1f mm  IoU %.2f%s  crop %d@(%3d,%3d)\n",
                 f, view ? "in view" : "away", shown, r.score, r.translation[0], r.translation[1], r.translation[2],

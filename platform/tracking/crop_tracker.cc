@@ -42,14 +42,13 @@ int CropTracker::cover_length(int width, int height) const {
   return 1 + squares;
 }
 
-int CropTracker::scan_length(int width, int height) const {
-  const int n = cover_length(width, height);
-  return has_lost_crop_ && n > 1 ? 2 * n : n;
-}
+int CropTracker::scan_length(int width, int height) const { return with_revisits(cover_length(width, height)); }
+
+int CropTracker::with_revisits(int cover) const { return has_lost_crop_ && cover > 1 ? 2 * cover : cover; }
 
 CropRect CropTracker::search_crop(int width, int height, int base_size) const {
   const int n = cover_length(width, height);
-  int step = scan_step_ % scan_length(width, height);
+  int step = scan_step_ % with_revisits(n);
   if (has_lost_crop_ && n > 1) {  // odd steps revisit the lost crop, even ones walk the cover
     if (step % 2 == 1) return lost_crop_;
     step /= 2;

@@ -72,6 +72,8 @@ class CropTracker {
 
   // The centre crop and the squares that cover the frame (1 without scan).
   int cover_length(int width, int height) const;
+  // The scan's length for that cover: doubled while the lost crop is revisited.
+  int with_revisits(int cover) const;
   CropRect search_crop(int width, int height, int base_size) const;
   void drop_track();  // no track; the lost crop is kept
 };

@@ -32,7 +32,7 @@ class ShippedProvenanceTest(unittest.TestCase):
     def test_tuned_on_another_split_than_tested(self):
         self.assertNotEqual(self.record["threshold_choice"]["seed"], self.record["test"]["seed"])
 
-    def test_shipped_model_matches_the_record(self):
+    def test_records_the_paper_input_size_and_a_precision(self):
         self.assertEqual(self.record["input_size"], 256)
         self.assertIn(self.record["precision"], ("fp16", "fp32"))
 

@@ -104,11 +104,16 @@ def main(argv=None):
     }
     if args.tuning:
         tuning = json.loads(args.tuning.read_text())
+        # What is chosen is what the model ships with (the runtime evaluation's threshold); a
+        # tuning run that picked another one needs --rule to say why it was not taken.
+        if args.rule is None and tuning["threshold"] != record["score_threshold"]:
+            p.error(f"--tuning chose {tuning['threshold']} but the model ships at {record['score_threshold']} "
+                    "(the --eval-egopose threshold): give --rule to say how it was chosen")
         record["threshold_choice"] = {
             "split": "test", "seed": args.tuning_seed,
             "rule": args.rule or f"the lowest threshold with at most {args.max_false_rate:.1%} false detections on "
                                  "no-drill frames",
-            "chosen": tuning["threshold"],
+            "chosen": record["score_threshold"],
             "average_precision": tuning["precision_recall"]["average_precision"],
             "curve": tuning["precision_recall"]["curve"][::max(1, len(tuning["precision_recall"]["curve"]) // 40)]}
     if args.previous:
